@@ -1,6 +1,7 @@
 /* budget.c - polvis-c's resource bounds (see budget.h). */
 #include "budget.h"
 
+#include "cli_png.h"
 #include "keys.h"
 #include "raster.h"
 
@@ -46,13 +47,29 @@ static uint64_t per_band(const cli_source *src, const cli_plot *plots, size_t n_
     return b;
 }
 
+static uint32_t clamp32(uint64_t v)
+{
+    return v > UINT32_MAX ? UINT32_MAX : (uint32_t)v;
+}
+
+/* An in-memory source (the demo scene, camera input): its float planes, held for the whole run. */
+static uint64_t mem_image(const cli_source *src)
+{
+    if (!src->is_mem)
+        return 0;
+    return sat_add(sat_mul(sat_mul((uint64_t)src->img.width * src->img.height, sizeof(float)),
+                           src->img.channel_count),
+                   (uint64_t)src->img.channel_count * (sizeof(char *) + sizeof(float *) + 16u));
+}
+
 uint64_t cli_budget_bytes(const cli_opts *o, const cli_source *src, const cli_plot *plots, size_t n_plots,
                           unsigned threads, uint64_t extra)
 {
-    uint64_t bands, window, total = CLI_BUDGET_FIXED;
+    uint64_t bands, window, total = sat_add(sat_add(CLI_BUDGET_FIXED, o->memory_held), mem_image(src));
+    int sheet = 0;
     size_t i;
     if (src->producer.band_rows == 0)
-        return total;
+        return sat_add(total, extra);
     bands = ((uint64_t)src->producer.height + src->producer.band_rows - 1) / src->producer.band_rows;
     window = (uint64_t)(threads ? threads : 1u) * 2u;
     if (window > bands)
@@ -67,8 +84,13 @@ uint64_t cli_budget_bytes(const cli_opts *o, const cli_source *src, const cli_pl
             out = sat_add(out, LEGEND_MAX_BYTES);
         if (plots[i].want_tile)
             out = sat_add(out, (uint64_t)SHEET_TILE_MAX * SHEET_TILE_MAX * 3u + SHEET_TILE_MAX * 3u * 8u);
+        sheet |= plots[i].want_tile;
+        /* the deflate jobs in flight (cli_png.c), all the plots' PNGs being open together */
+        out = sat_add(out, cli_png_memory(clamp32(w), threads, (unsigned)(n_plots > 4096 ? 4096 : n_plots)));
         total = sat_add(total, out);
     }
+    if (sheet) /* the keys and the contact sheet are written one at a time, after the plots */
+        total = sat_add(total, cli_png_memory(CLI_BUDGET_KEY_WIDTH, threads, 1));
     total = sat_add(total, extra);
     return total;
 }
@@ -94,29 +116,47 @@ static int png_size(const cli_opts *o, const cli_source *src, const cli_plot *pl
     return 0;
 }
 
-int cli_budget_check(const cli_opts *o, const cli_source *src, const cli_plot *plots, size_t n_plots,
-                     uint64_t extra, unsigned *threads)
+void cli_budget_refuse(const char *label, uint64_t need, uint64_t limit, const char *what)
 {
-    uint64_t need, w, h;
-    unsigned t;
-    size_t i;
+    tool_error(label, "needs about %.0f MiB of memory (%s), more than the limit of %.0f MiB (--max-memory; "
+               "raise it with --max-memory %lluM)", (double)need / MIB, what, (double)limit / MIB,
+               (unsigned long long)((need + (1u << 20) - 1) >> 20));
+}
 
-    for (i = 0; i < n_plots; i++) {
-        if (png_size(o, src, &plots[i], &w, &h) != 0) {
-            tool_error(src->label, "out of memory");
-            return TOOL_EXIT_INTERNAL;
-        }
-        if (w > CLI_PNG_MAX_SIDE || h > CLI_PNG_MAX_SIDE) {
-            tool_error(src->label, "the output PNG would be %llux%llu pixels: libpng writes at most %u pixels "
-                       "per side (a limit of the PNG library, not an option)", (unsigned long long)w,
-                       (unsigned long long)h, CLI_PNG_MAX_SIDE);
-            return TOOL_EXIT_INPUT;
-        }
+static int side_check(const cli_source *src, uint64_t w, uint64_t h)
+{
+    if (w > CLI_PNG_MAX_SIDE || h > CLI_PNG_MAX_SIDE) {
+        tool_error(src->label, "the output PNG would be %llux%llu pixels: libpng writes at most %u pixels "
+                   "per side (a limit of the PNG library, not an option)", (unsigned long long)w,
+                   (unsigned long long)h, CLI_PNG_MAX_SIDE);
+        return TOOL_EXIT_INPUT;
     }
+    return 0;
+}
+
+/* The need with t threads: the render of the plots, or (png_w) a whole-image plot written as one PNG. */
+static uint64_t need_at(const cli_opts *o, const cli_source *src, const cli_plot *plots, size_t n_plots,
+                        uint64_t extra, uint64_t png_w, unsigned t)
+{
+    uint64_t need = cli_budget_bytes(o, src, plots, n_plots, t, extra);
+    if (png_w)
+        need = sat_add(need, sat_add(PNG_STATE_BYTES, cli_png_memory(clamp32(png_w), t, 1)));
+    return need;
+}
+
+/* The most threads (<= o->threads) whose need fits; else the refusal. */
+static int fit_threads(const cli_opts *o, const cli_source *src, const cli_plot *plots, size_t n_plots,
+                       uint64_t extra, uint64_t png_w, unsigned *threads)
+{
+    char what[200];
+    uint64_t need;
+    unsigned t;
     for (t = o->threads ? o->threads : 1u; t >= 1; t--) {
-        need = cli_budget_bytes(o, src, plots, n_plots, t, extra);
+        need = need_at(o, src, plots, n_plots, extra, png_w, t);
         if (need <= o->max_memory) {
             *threads = t;
+            if (t < o->threads)
+                cli_png_set_threads(t);
             return 0;
         }
         if (t == 1)
@@ -124,11 +164,34 @@ int cli_budget_check(const cli_opts *o, const cli_source *src, const cli_plot *p
         if (t > 64)
             t = 65; /* the next try is 64: no need to step through 1024 counts one by one */
     }
-    need = cli_budget_bytes(o, src, plots, n_plots, 1, extra);
-    tool_error(src->label, "needs about %.0f MiB of memory (%lux%lu pixels, %lu channels, bands of %lu rows), "
-               "more than the limit of %.0f MiB (--max-memory; raise it with --max-memory %lluM)",
-               (double)need / MIB, (unsigned long)src->width, (unsigned long)src->height,
-               (unsigned long)src->count, (unsigned long)src->producer.band_rows, (double)o->max_memory / MIB,
-               (unsigned long long)((need + (1u << 20) - 1) >> 20));
+    need = need_at(o, src, plots, n_plots, extra, png_w, 1);
+    snprintf(what, sizeof what, "%lux%lu pixels, %lu channels, bands of %lu rows", (unsigned long)src->width,
+             (unsigned long)src->height, (unsigned long)src->count, (unsigned long)src->producer.band_rows);
+    cli_budget_refuse(src->label, need, o->max_memory, what);
     return TOOL_EXIT_INPUT;
+}
+
+int cli_budget_check(const cli_opts *o, const cli_source *src, const cli_plot *plots, size_t n_plots,
+                     uint64_t extra, unsigned *threads)
+{
+    uint64_t w, h;
+    size_t i;
+
+    for (i = 0; i < n_plots; i++) {
+        if (png_size(o, src, &plots[i], &w, &h) != 0) {
+            tool_error(src->label, "out of memory");
+            return TOOL_EXIT_INTERNAL;
+        }
+        if (side_check(src, w, h) != 0)
+            return TOOL_EXIT_INPUT;
+    }
+    return fit_threads(o, src, plots, n_plots, extra, 0, threads);
+}
+
+int cli_budget_check_image(const cli_opts *o, const cli_source *src, uint64_t whole, uint64_t png_w,
+                           uint64_t png_h, unsigned *threads)
+{
+    if (side_check(src, png_w, png_h) != 0)
+        return TOOL_EXIT_INPUT;
+    return fit_threads(o, src, NULL, 0, whole, png_w ? png_w : 1u, threads);
 }

@@ -9,7 +9,7 @@
  */
 #include "camera.h"
 
-#include "tool_exrwrite.h"
+#include "budget.h"
 
 #include <errno.h>
 #include <math.h>
@@ -17,7 +17,6 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include <png.h>
 
@@ -57,25 +56,38 @@ static size_t distinct_angles(const double *t, size_t n)
     return count;
 }
 
-int cli_opt_angles(cli_opts *o, const char *v)
+/* "T1,T2,...": degrees separated by commas into t[0..max). 0, -1 (not such a list) or -2 (more than max). */
+static int parse_degrees(const char *v, double *t, size_t max, size_t *count)
 {
     const char *p = v;
-    if (o->angle_count)
-        return cli_usage_error("--angles given twice");
+    size_t n = 0;
     for (;;) {
         char *end;
-        double t;
+        double d;
         errno = 0;
-        t = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(t) || (*end != ',' && *end != '\0'))
-            return cli_usage_error("bad --angles '%s' (degrees separated by commas, e.g. 0,45,90,135)", v);
-        if (o->angle_count == CLI_MAX_ANGLES / 2)
-            return cli_usage_error("--angles: more than %d angles", CLI_MAX_ANGLES / 2);
-        o->angles[o->angle_count++] = t;
+        d = strtod(p, &end);
+        if (end == p || errno == ERANGE || !isfinite(d) || (*end != ',' && *end != '\0'))
+            return -1;
+        if (n == max)
+            return -2;
+        t[n++] = d;
+        *count = n;
         if (*end == '\0')
-            break;
+            return 0;
         p = end + 1;
     }
+}
+
+int cli_opt_angles(cli_opts *o, const char *v)
+{
+    int r;
+    if (o->angle_count)
+        return cli_usage_error("--angles given twice");
+    r = parse_degrees(v, o->angles, CLI_MAX_ANGLES / 2, &o->angle_count);
+    if (r == -1)
+        return cli_usage_error("bad --angles '%s' (degrees separated by commas, e.g. 0,45,90,135)", v);
+    if (r == -2)
+        return cli_usage_error("--angles: more than %d angles", CLI_MAX_ANGLES / 2);
     if (o->angle_count < 3)
         return cli_usage_error("--angles needs at least 3 angles (got %lu)", (unsigned long)o->angle_count);
     if (distinct_angles(o->angles, o->angle_count) < 3)
@@ -86,25 +98,15 @@ int cli_opt_angles(cli_opts *o, const char *v)
 
 int cli_opt_qwp(cli_opts *o, const char *v)
 {
-    const char *p = v;
     size_t i;
-    int s3 = 0;
+    int s3 = 0, r;
     if (o->qwp_count)
         return cli_usage_error("--qwp given twice");
-    for (;;) {
-        char *end;
-        double t;
-        errno = 0;
-        t = strtod(p, &end);
-        if (end == p || errno == ERANGE || !isfinite(t) || (*end != ',' && *end != '\0'))
-            return cli_usage_error("bad --qwp '%s' (degrees separated by commas, e.g. 45,135)", v);
-        if (o->qwp_count == CLI_MAX_ANGLES / 2)
-            return cli_usage_error("--qwp: more than %d angles", CLI_MAX_ANGLES / 2);
-        o->qwp_angles[o->qwp_count++] = t;
-        if (*end == '\0')
-            break;
-        p = end + 1;
-    }
+    r = parse_degrees(v, o->qwp_angles, CLI_MAX_ANGLES / 2, &o->qwp_count);
+    if (r == -1)
+        return cli_usage_error("bad --qwp '%s' (degrees separated by commas, e.g. 45,135)", v);
+    if (r == -2)
+        return cli_usage_error("--qwp: more than %d angles", CLI_MAX_ANGLES / 2);
     for (i = 0; i < o->qwp_count; i++)
         s3 |= fmod(fabs(2.0 * o->qwp_angles[i]), 180.0) != 0.0;
     if (!s3)
@@ -193,12 +195,16 @@ int cli_camera_check(const cli_opts *o)
 typedef struct gray_png {
     uint32_t width, height;
     int depth;      /* 8 or 16 */
-    uint16_t *code; /* width * height codes, row 0 = top */
+    int interlace;  /* PNG_INTERLACE_* */
+    uint16_t *code; /* width * height codes, row 0 = top (NULL after the header pass) */
 } gray_png;
 
 typedef struct png_reader {
     jmp_buf jmp;
     char msg[200];
+    int oom;            /* the longjmp is for out of memory (exit 5), not a corrupt file */
+    png_bytep *rows;    /* while decoding: height + 1 row pointers, NULL-terminated */
+    uint16_t *code;
 } png_reader;
 
 static void rd_error(png_structp png, png_const_charp msg)
@@ -214,115 +220,164 @@ static void rd_warning(png_structp png, png_const_charp msg)
     (void)msg;
 }
 
-/* Reads an 8- or 16-bit greyscale PNG (colour type 0). 0, or an exit status after the error. */
-static int read_gray_png(const char *path, uint64_t max_pixels, gray_png *out)
+static void rd_free_rows(png_reader *rd)
 {
-    png_reader rd;
-    png_structp png = NULL;
-    png_infop info = NULL;
-    png_bytep *volatile rows = NULL;
-    uint16_t *volatile code = NULL;
-    unsigned char sig[8];
-    FILE *volatile fp;
-    png_uint_32 w, h, y, x;
-    int depth, ctype, interlace;
+    size_t y;
+    if (rd->rows) {
+        for (y = 0; rd->rows[y]; y++)
+            free(rd->rows[y]);
+        free(rd->rows);
+        rd->rows = NULL;
+    }
+}
 
-    memset(out, 0, sizeof *out);
-    fp = fopen(path, "rb");
+static int oom(const char *label)
+{
+    tool_error(label, "out of memory");
+    return TOOL_EXIT_INTERNAL;
+}
+
+/* Opens path and checks the PNG signature. NULL after the message. */
+static FILE *open_png(const char *path)
+{
+    unsigned char sig[8];
+    FILE *fp = fopen(path, "rb");
     if (!fp) {
         tool_error(path, "cannot open: %s", strerror(errno));
-        return TOOL_EXIT_INPUT;
+        return NULL;
     }
     if (fread(sig, 1, 8, fp) != 8 || png_sig_cmp(sig, 0, 8) != 0) {
         fclose(fp);
         tool_error(path, "not a PNG file (--camera and --angles read greyscale PNGs)");
+        return NULL;
+    }
+    return fp;
+}
+
+/* The IHDR against what camera input reads, --max-pixels and (want != NULL) the header of the first
+ * pass: 0 or TOOL_EXIT_INPUT after the message. */
+static int check_header(const char *path, uint64_t max_pixels, const gray_png *g, int ctype, const gray_png *want)
+{
+    if (ctype != PNG_COLOR_TYPE_GRAY || (g->depth != 8 && g->depth != 16)) {
+        tool_error(path, "not an 8- or 16-bit greyscale PNG (colour type %d, %d bits); a raw mosaic "
+                   "or an exposure is one grey channel", ctype, g->depth);
         return TOOL_EXIT_INPUT;
     }
-    rd.msg[0] = '\0';
-    png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &rd, rd_error, rd_warning);
+    if ((uint64_t)g->width * g->height > max_pixels) {
+        tool_error(path, "%lux%lu pixels is more than --max-pixels %llu", (unsigned long)g->width,
+                   (unsigned long)g->height, (unsigned long long)max_pixels);
+        return TOOL_EXIT_INPUT;
+    }
+    if (want && (g->width != want->width || g->height != want->height || g->depth != want->depth
+                 || g->interlace != want->interlace)) {
+        tool_error(path, "the file changed while it was read (its header no longer says %lux%lu, %d-bit)",
+                   (unsigned long)want->width, (unsigned long)want->height, want->depth);
+        return TOOL_EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* Decodes the image of g (header read) into rd->code; a failure longjmps to read_gray_png. */
+static void decode_codes(png_structp png, png_infop info, const gray_png *g, png_reader *rd)
+{
+    size_t w = g->width, h = g->height, y, x;
+    if (g->interlace != PNG_INTERLACE_NONE)
+        (void)png_set_interlace_handling(png);
+    png_read_update_info(png, info);
+    rd->rows = calloc(h + 1, sizeof *rd->rows);
+    rd->code = malloc(sizeof *rd->code * (w && h ? w * h : 1));
+    rd->oom = !rd->rows || !rd->code;
+    for (y = 0; y < h && !rd->oom; y++)
+        rd->oom = !(rd->rows[y] = malloc(w * (size_t)(g->depth / 8)));
+    if (rd->oom)
+        png_error(png, "out of memory");
+    png_read_image(png, rd->rows);
+    png_read_end(png, NULL);
+    for (y = 0; y < h; y++)
+        for (x = 0; x < w; x++)
+            rd->code[y * w + x] = g->depth == 16 ? (uint16_t)((rd->rows[y][2 * x] << 8) | rd->rows[y][2 * x + 1])
+                                                 : (uint16_t)rd->rows[y][x];
+}
+
+/* Reads an 8- or 16-bit greyscale PNG (colour type 0): with want == NULL its header only (nothing is
+ * decoded, out->code stays NULL); else the whole image, whose header must still be *want. 0, or an
+ * exit status after the error. */
+static int read_gray_png(const char *path, uint64_t max_pixels, const gray_png *want, gray_png *out)
+{
+    png_reader *rd; /* on the heap: what it holds is changed between setjmp and longjmp */
+    png_structp png = NULL;
+    png_infop info = NULL;
+    FILE *fp;
+    png_uint_32 w, h;
+    int ctype, st;
+
+    memset(out, 0, sizeof *out);
+    if (!(fp = open_png(path)))
+        return TOOL_EXIT_INPUT;
+    rd = calloc(1, sizeof *rd);
+    if (rd)
+        png = png_create_read_struct(PNG_LIBPNG_VER_STRING, rd, rd_error, rd_warning);
     if (png)
         info = png_create_info_struct(png);
     if (!png || !info) {
         png_destroy_read_struct(&png, NULL, NULL);
         fclose(fp);
-        tool_error(path, "out of memory");
-        return TOOL_EXIT_INTERNAL;
+        free(rd);
+        return oom(path);
     }
-    if (setjmp(rd.jmp)) {
+    if (setjmp(rd->jmp)) {
         png_destroy_read_struct(&png, &info, NULL);
         fclose(fp);
-        if (rows) {
-            for (y = 0; rows[y]; y++)
-                free(rows[y]);
-            free(rows);
-        }
-        free(code);
-        tool_error(path, "corrupt PNG: %s", rd.msg);
-        return TOOL_EXIT_INPUT;
+        rd_free_rows(rd);
+        free(rd->code);
+        if (rd->oom)
+            tool_error(path, "out of memory");
+        else
+            tool_error(path, "corrupt PNG: %s", rd->msg);
+        st = rd->oom ? TOOL_EXIT_INTERNAL : TOOL_EXIT_INPUT;
+        free(rd);
+        return st;
     }
     png_init_io(png, fp);
     png_set_sig_bytes(png, 8);
     png_read_info(png, info);
-    png_get_IHDR(png, info, &w, &h, &depth, &ctype, &interlace, NULL, NULL);
-    if (ctype != PNG_COLOR_TYPE_GRAY || (depth != 8 && depth != 16)) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(fp);
-        tool_error(path, "not an 8- or 16-bit greyscale PNG (colour type %d, %d bits); a raw mosaic "
-                   "or an exposure is one grey channel", ctype, depth);
-        return TOOL_EXIT_INPUT;
-    }
-    if ((uint64_t)w * h > max_pixels) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(fp);
-        tool_error(path, "%lux%lu pixels is more than --max-pixels %llu", (unsigned long)w, (unsigned long)h,
-                   (unsigned long long)max_pixels);
-        return TOOL_EXIT_INPUT;
-    }
-    if (interlace != PNG_INTERLACE_NONE)
-        (void)png_set_interlace_handling(png);
-    png_read_update_info(png, info);
-    rows = calloc((size_t)h + 1, sizeof *rows);
-    code = malloc(sizeof *code * (size_t)w * h);
-    if (!rows || !code) {
-        png_destroy_read_struct(&png, &info, NULL);
-        fclose(fp);
-        free(rows);
-        free(code);
-        tool_error(path, "out of memory");
-        return TOOL_EXIT_INTERNAL;
-    }
-    for (y = 0; y < h; y++) {
-        rows[y] = malloc((size_t)w * (depth / 8));
-        if (!rows[y])
-            png_error(png, "out of memory");
-    }
-    png_read_image(png, rows);
-    png_read_end(png, NULL);
-    for (y = 0; y < h; y++)
-        for (x = 0; x < w; x++)
-            code[(size_t)y * w + x] = depth == 16 ? (uint16_t)((rows[y][2 * x] << 8) | rows[y][2 * x + 1])
-                                                  : (uint16_t)rows[y][x];
-    png_destroy_read_struct(&png, &info, NULL);
-    fclose(fp);
-    for (y = 0; y < h; y++)
-        free(rows[y]);
-    free(rows);
+    png_get_IHDR(png, info, &w, &h, &out->depth, &ctype, &out->interlace, NULL, NULL);
     out->width = w;
     out->height = h;
-    out->depth = depth;
-    out->code = code;
-    return 0;
+    st = check_header(path, max_pixels, out, ctype, want);
+    if (!st && want)
+        decode_codes(png, info, out, rd);
+    png_destroy_read_struct(&png, &info, NULL);
+    fclose(fp);
+    rd_free_rows(rd);
+    out->code = st ? NULL : rd->code;
+    if (st)
+        free(rd->code);
+    free(rd);
+    return st;
 }
 
-/* --bits N against the container: N <= its depth, and no code above 2^N - 1. */
-static int check_codes(const char *path, const gray_png *g, uint32_t bits)
+/* --bits N against the container: N <= its depth, and the black level below full scale. */
+static int check_bits(const cli_opts *o, const char *path, const gray_png *g)
 {
-    uint32_t max = (1u << bits) - 1u;
-    size_t i, n = (size_t)g->width * g->height;
+    uint32_t bits = o->have_bits ? o->bits : (uint32_t)g->depth;
     if ((int)bits > g->depth) {
         tool_error(path, "--bits %u is more than the %d bits of the PNG", (unsigned)bits, g->depth);
         return TOOL_EXIT_INPUT;
     }
+    if (o->black >= (1u << bits) - 1u) {
+        tool_error(path, "--black %u is not below the full-scale code %u", (unsigned)o->black,
+                   (unsigned)((1u << bits) - 1u));
+        return TOOL_EXIT_INPUT;
+    }
+    return 0;
+}
+
+/* No code above 2^N - 1. */
+static int check_codes(const char *path, const gray_png *g, uint32_t bits)
+{
+    uint32_t max = (1u << bits) - 1u;
+    size_t i, n = (size_t)g->width * g->height;
     for (i = 0; i < n; i++)
         if (g->code[i] > max) {
             tool_error(path, "code %u at x %lu, y %lu exceeds --bits %u (full scale %u)", (unsigned)g->code[i],
@@ -334,6 +389,188 @@ static int check_codes(const char *path, const gray_png *g, uint32_t bits)
 
 /* ---- The Stokes image -------------------------------------------------------------------------- */
 
+/* What one camera input is made of, from the headers. */
+typedef struct cam_job {
+    const cli_opts *o;
+    gray_png g[CLI_MAX_INPUTS];
+    size_t nfiles, n;          /* exposures (1 for a mosaic); pixels */
+    unsigned colours, comps;   /* 3 for sony-rgb, else 1; S0..S2 (3) or S0..S3 (4, --qwp) */
+    uint32_t w, h, bits;
+    double *in, *stokes;       /* the intensities, the Stokes vectors (4 * colours per pixel) */
+    uint8_t *sat;              /* per pixel: saturated */
+} cam_job;
+
+/* The first pass: every header read and checked (same size and depth, --bits, --black), nothing decoded. */
+static int read_headers(cam_job *J)
+{
+    const cli_opts *o = J->o;
+    size_t f;
+    int st = 0;
+    for (f = 0; f < J->nfiles && !st; f++) {
+        const gray_png *g = &J->g[f], *g0 = &J->g[0];
+        st = read_gray_png(o->inputs[f], o->max_pixels, NULL, &J->g[f]);
+        if (!st && f > 0 && (g->width != g0->width || g->height != g0->height)) {
+            tool_error(o->inputs[f], "%lux%lu pixels, but %s has %lux%lu (the exposures must match)",
+                       (unsigned long)g->width, (unsigned long)g->height, o->inputs[0],
+                       (unsigned long)g0->width, (unsigned long)g0->height);
+            st = TOOL_EXIT_INPUT;
+        }
+        if (!st && f > 0 && g->depth != g0->depth) {
+            tool_error(o->inputs[f], "%d-bit, but %s is %d-bit (the exposures must match)", g->depth,
+                       o->inputs[0], g0->depth);
+            st = TOOL_EXIT_INPUT;
+        }
+        if (!st)
+            st = check_bits(o, o->inputs[f], g);
+    }
+    if (st)
+        return st;
+    J->w = J->g[0].width;
+    J->h = J->g[0].height;
+    J->n = (size_t)J->w * J->h;
+    J->bits = o->have_bits ? o->bits : (uint32_t)J->g[0].depth;
+    if (o->camera) {
+        uint32_t minsize = o->camera == POLVIS_MOSAIC_SONY_RGB ? 4 : 2;
+        if (J->w < minsize || J->h < minsize) {
+            tool_error(o->inputs[0], "a %s mosaic needs at least %ux%u pixels (got %lux%lu)",
+                       o->camera == POLVIS_MOSAIC_SONY_RGB ? "sony-rgb" : "sony-mono", (unsigned)minsize,
+                       (unsigned)minsize, (unsigned long)J->w, (unsigned long)J->h);
+            return TOOL_EXIT_INPUT;
+        }
+    }
+    return 0;
+}
+
+static uint64_t max3(uint64_t a, uint64_t b, uint64_t c)
+{
+    return a > b ? (a > c ? a : c) : (b > c ? b : c);
+}
+
+/* The most bytes held at once by the steps below, per pixel times the pixels (each step frees what the
+ * next does not need): decoding (the codes read so far, the row buffers of one file), the intensities
+ * (with polvis_demosaic's own 8 + 2 bytes, and 24 for sony-rgb), the Stokes vectors, the image. */
+static uint64_t camera_need(const cam_job *J)
+{
+    uint64_t n = J->n, f = J->nfiles, c = J->colours, codes = 2u * f + (uint64_t)J->g[0].depth / 8u;
+    uint64_t in = J->o->camera ? 32u * c + 10u + (c == 3 ? 24u : 0u) : 8u * f, stokes = 32u * c;
+    uint64_t img = 4u * J->comps * c, per;
+    per = max3(codes, 2u * f + in + 1u, (J->o->camera ? 32u * c : 8u * f) + 1u + stokes);
+    if (per < 1u + stokes + img)
+        per = 1u + stokes + img;
+    return n * per + 8u * (uint64_t)J->h + (uint64_t)J->nfiles * 4096u;
+}
+
+/* The memory budget (--max-memory), before anything is decoded. */
+static int check_budget(const cam_job *J)
+{
+    const cli_opts *o = J->o;
+    uint64_t need = CLI_BUDGET_FIXED + o->memory_held + camera_need(J);
+    char what[160];
+    if (need <= o->max_memory)
+        return 0;
+    snprintf(what, sizeof what, "%lux%lu pixels, %lu exposure%s", (unsigned long)J->w, (unsigned long)J->h,
+             (unsigned long)J->nfiles, J->nfiles == 1 ? "" : "s");
+    cli_budget_refuse(o->inputs[0], need, o->max_memory, what);
+    return TOOL_EXIT_INPUT;
+}
+
+/* The second pass: each file decoded (its header unchanged) and its codes checked against --bits. */
+static int read_codes(cam_job *J)
+{
+    size_t f;
+    int st = 0;
+    for (f = 0; f < J->nfiles && !st; f++) {
+        gray_png want = J->g[f];
+        st = read_gray_png(J->o->inputs[f], J->o->max_pixels, &want, &J->g[f]);
+        if (!st)
+            st = check_codes(J->o->inputs[f], &J->g[f], J->bits);
+    }
+    return st;
+}
+
+static void free_codes(cam_job *J)
+{
+    size_t f;
+    for (f = 0; f < J->nfiles; f++) {
+        free(J->g[f].code);
+        J->g[f].code = NULL;
+    }
+}
+
+/* A library result as an exit status (after the message). */
+static int lib_status(const cam_job *J, polvis_result r)
+{
+    if (r == POLVIS_OK)
+        return 0;
+    if (r == POLVIS_ERR_OUT_OF_MEMORY)
+        return oom(J->o->inputs[0]);
+    tool_error(J->o->inputs[0], "%s", polvis_result_message(r));
+    return TOOL_EXIT_INTERNAL;
+}
+
+/* --camera: the mosaic demosaiced (E.1-E.5), then S0..S2 per colour from the four sensor angles (E.6). */
+static int stokes_of_mosaic(cam_job *J)
+{
+    static const double sensor_angles[4] = {0.0, 45.0, 90.0, 135.0};
+    const size_t per = 4u * J->colours;
+    polvis_camera_params p;
+    polvis_result r;
+    unsigned c;
+    J->in = malloc(sizeof *J->in * J->n * per);
+    J->sat = malloc(J->n);
+    if (!J->in || !J->sat)
+        return oom(J->o->inputs[0]);
+    polvis_camera_params_init(&p);
+    p.mosaic = J->o->camera;
+    p.bits = J->bits;
+    p.black = J->o->black;
+    r = polvis_demosaic(&p, J->g[0].code, J->w, J->w, J->h, J->in, J->sat);
+    free_codes(J);
+    if (r == POLVIS_OK && !(J->stokes = malloc(sizeof *J->stokes * J->n * per)))
+        return oom(J->o->inputs[0]);
+    for (c = 0; c < J->colours && r == POLVIS_OK; c++)
+        r = polvis_stokes_from_angles(sensor_angles, 4, J->in + 4 * c, per, J->sat, J->n, J->stokes + 4 * c, per);
+    return lib_status(J, r);
+}
+
+/* --angles (and --qwp): per exposure v = (code - black) / (2^N - 1), a full-scale code saturating the
+ * pixel (E.2, E.5), then S0..S2 (S3) by least squares (E.6, E.6a). */
+static int stokes_of_stack(cam_job *J)
+{
+    const cli_opts *o = J->o;
+    const double full = (double)((1u << J->bits) - 1u);
+    double all_angles[2 * CLI_MAX_ANGLES];
+    uint8_t qwp[2 * CLI_MAX_ANGLES];
+    size_t i, f, nf = J->nfiles;
+    polvis_result r;
+    J->in = malloc(sizeof *J->in * J->n * nf);
+    J->sat = calloc(J->n, 1);
+    if (!J->in || !J->sat)
+        return oom(o->inputs[0]);
+    for (i = 0; i < J->n; i++)
+        for (f = 0; f < nf; f++) {
+            uint16_t cd = J->g[f].code[i];
+            J->in[i * nf + f] = ((double)cd - (double)o->black) / full;
+            if (cd == (1u << J->bits) - 1u)
+                J->sat[i] = 1;
+        }
+    free_codes(J);
+    for (f = 0; f < nf; f++) {
+        all_angles[f] = f < o->angle_count ? o->angles[f] : o->qwp_angles[f - o->angle_count];
+        qwp[f] = (uint8_t)(f >= o->angle_count);
+    }
+    if (!(J->stokes = malloc(sizeof *J->stokes * J->n * 4)))
+        return oom(o->inputs[0]);
+    r = polvis_stokes_from_exposures(all_angles, qwp, nf, J->in, nf, J->sat, J->n, J->stokes, 4);
+    if (r == POLVIS_ERR_BAD_PARAM) {
+        tool_error(o->inputs[0], "--angles%s: the exposures do not determine S0..S%d", o->qwp_count ? " and --qwp" : "",
+                   o->qwp_count ? 3 : 2);
+        return TOOL_EXIT_USAGE;
+    }
+    return lib_status(J, r);
+}
+
+/* Allocates the channels S0 S1 S2 [S3] (or Sk.R Sk.G Sk.B) of w x h floats. 0 or -1. */
 static int image_alloc(cli_image *img, uint32_t w, uint32_t h, unsigned colours, unsigned comps)
 {
     static const char *const comp[4] = {"S0", "S1", "S2", "S3"};
@@ -362,149 +599,59 @@ static int image_alloc(cli_image *img, uint32_t w, uint32_t h, unsigned colours,
     return 0;
 }
 
-static int oom(const char *label, cli_image *img)
+/* The Stokes vectors as the planar float image; *nsat: the saturated pixels. */
+static int image_of_stokes(cam_job *J, cli_image *img, uint64_t *nsat)
 {
-    cli_image_free(img);
-    tool_error(label, "out of memory");
-    return TOOL_EXIT_INTERNAL;
-}
-
-static const char *result_text(polvis_result r)
-{
-    return polvis_result_message(r);
+    const size_t per = 4u * J->colours;
+    size_t i;
+    unsigned k, c;
+    free(J->in);
+    J->in = NULL;
+    if (image_alloc(img, J->w, J->h, J->colours, J->comps) != 0) {
+        cli_image_free(img);
+        return oom(J->o->inputs[0]);
+    }
+    *nsat = 0;
+    for (i = 0; i < J->n; i++) {
+        *nsat += J->sat[i] != 0;
+        for (k = 0; k < J->comps; k++)
+            for (c = 0; c < J->colours; c++)
+                img->data[k * J->colours + c][i] = (float)J->stokes[i * per + 4 * c + k];
+    }
+    return 0;
 }
 
 int cli_camera_image(const cli_opts *o, cli_image *img, uint64_t *saturated, uint32_t *bits_used)
 {
-    static const double sensor_angles[4] = {0.0, 45.0, 90.0, 135.0};
-    gray_png g[CLI_MAX_INPUTS];
-    size_t nfiles = o->camera ? 1 : o->angle_count + o->qwp_count, f, i, n;
-    unsigned colours = o->camera == POLVIS_MOSAIC_SONY_RGB ? 3 : 1, c, k;
-    unsigned comps = o->qwp_count ? 4 : 3;
-    double all_angles[2 * CLI_MAX_ANGLES];
-    uint8_t qwp[2 * CLI_MAX_ANGLES];
-    uint32_t bits, w, h;
-    double *in = NULL, *stokes = NULL;
-    uint8_t *sat = NULL;
+    cam_job *J = calloc(1, sizeof *J);
     uint64_t nsat = 0;
-    int st = 0;
-    polvis_result r;
+    int st;
 
     memset(img, 0, sizeof *img);
-    memset(g, 0, sizeof g);
-    for (f = 0; f < nfiles && !st; f++) {
-        st = read_gray_png(o->inputs[f], o->max_pixels, &g[f]);
-        if (!st && f > 0 && (g[f].width != g[0].width || g[f].height != g[0].height)) {
-            tool_error(o->inputs[f], "%lux%lu pixels, but %s has %lux%lu (the exposures must match)",
-                       (unsigned long)g[f].width, (unsigned long)g[f].height, o->inputs[0],
-                       (unsigned long)g[0].width, (unsigned long)g[0].height);
-            st = TOOL_EXIT_INPUT;
-        }
-        if (!st && f > 0 && g[f].depth != g[0].depth) {
-            tool_error(o->inputs[f], "%d-bit, but %s is %d-bit (the exposures must match)", g[f].depth,
-                       o->inputs[0], g[0].depth);
-            st = TOOL_EXIT_INPUT;
-        }
-        if (!st) {
-            bits = o->have_bits ? o->bits : (uint32_t)g[f].depth;
-            st = check_codes(o->inputs[f], &g[f], bits);
-            if (!st && o->black >= (1u << bits) - 1u) {
-                tool_error(o->inputs[f], "--black %u is not below the full-scale code %u", (unsigned)o->black,
-                           (unsigned)((1u << bits) - 1u));
-                st = TOOL_EXIT_INPUT;
-            }
-        }
-    }
-    if (st)
-        goto done;
-    w = g[0].width;
-    h = g[0].height;
-    bits = o->have_bits ? o->bits : (uint32_t)g[0].depth;
-    n = (size_t)w * h;
-    if (o->camera) {
-        uint32_t minsize = o->camera == POLVIS_MOSAIC_SONY_RGB ? 4 : 2;
-        polvis_camera_params p;
-        if (w < minsize || h < minsize) {
-            tool_error(o->inputs[0], "a %s mosaic needs at least %ux%u pixels (got %lux%lu)",
-                       o->camera == POLVIS_MOSAIC_SONY_RGB ? "sony-rgb" : "sony-mono", (unsigned)minsize,
-                       (unsigned)minsize, (unsigned long)w, (unsigned long)h);
-            st = TOOL_EXIT_INPUT;
-            goto done;
-        }
-        in = malloc(sizeof *in * n * 4 * colours);
-        sat = malloc(n);
-        stokes = malloc(sizeof *stokes * n * 4 * colours);
-        if (!in || !sat || !stokes) {
-            st = oom(o->inputs[0], img);
-            goto done;
-        }
-        polvis_camera_params_init(&p);
-        p.mosaic = o->camera;
-        p.bits = bits;
-        p.black = o->black;
-        r = polvis_demosaic(&p, g[0].code, w, w, h, in, sat);
-        if (r == POLVIS_OK)
-            for (c = 0; c < colours && r == POLVIS_OK; c++)
-                r = polvis_stokes_from_angles(sensor_angles, 4, in + 4 * c, 4 * colours, sat, n, stokes + 4 * c,
-                                              4 * colours);
-    } else {
-        double full = (double)((1u << bits) - 1u);
-        in = malloc(sizeof *in * n * nfiles);
-        sat = calloc(n, 1);
-        stokes = malloc(sizeof *stokes * n * 4);
-        if (!in || !sat || !stokes) {
-            st = oom(o->inputs[0], img);
-            goto done;
-        }
-        /* E.2 and E.5 per exposure: v = (code - black) / (2^N - 1); a full-scale code saturates the pixel */
-        for (i = 0; i < n; i++)
-            for (f = 0; f < nfiles; f++) {
-                uint16_t cd = g[f].code[i];
-                in[i * nfiles + f] = ((double)cd - (double)o->black) / full;
-                if (cd == (1u << bits) - 1u)
-                    sat[i] = 1;
-            }
-        for (f = 0; f < nfiles; f++) {
-            all_angles[f] = f < o->angle_count ? o->angles[f] : o->qwp_angles[f - o->angle_count];
-            qwp[f] = (uint8_t)(f >= o->angle_count);
-        }
-        r = polvis_stokes_from_exposures(all_angles, qwp, nfiles, in, nfiles, sat, n, stokes, 4);
-        if (r == POLVIS_ERR_BAD_PARAM) {
-            tool_error(o->inputs[0], "--angles%s: the exposures do not determine S0..S%d", o->qwp_count ? " and --qwp" : "",
-                       o->qwp_count ? 3 : 2);
-            st = TOOL_EXIT_USAGE;
-            goto done;
-        }
-    }
-    if (r == POLVIS_ERR_OUT_OF_MEMORY) {
-        st = oom(o->inputs[0], img);
-        goto done;
-    }
-    if (r != POLVIS_OK) {
-        tool_error(o->inputs[0], "%s", result_text(r));
-        st = TOOL_EXIT_INTERNAL;
-        goto done;
-    }
-    if (image_alloc(img, w, h, colours, comps) != 0) {
-        st = oom(o->inputs[0], img);
-        goto done;
-    }
-    for (i = 0; i < n; i++) {
-        nsat += sat[i] != 0;
-        for (k = 0; k < comps; k++)
-            for (c = 0; c < colours; c++)
-                img->data[k * colours + c][i] = (float)stokes[i * 4 * colours + 4 * c + k];
-    }
-    if (saturated)
+    if (!J)
+        return oom(o->inputs[0]);
+    J->o = o;
+    J->nfiles = o->camera ? 1 : o->angle_count + o->qwp_count;
+    J->colours = o->camera == POLVIS_MOSAIC_SONY_RGB ? 3 : 1;
+    J->comps = o->qwp_count ? 4 : 3;
+    st = read_headers(J);
+    if (!st)
+        st = check_budget(J);
+    if (!st)
+        st = read_codes(J);
+    if (!st)
+        st = o->camera ? stokes_of_mosaic(J) : stokes_of_stack(J);
+    if (!st)
+        st = image_of_stokes(J, img, &nsat);
+    if (!st && saturated)
         *saturated = nsat;
-    if (bits_used)
-        *bits_used = bits;
-done:
-    for (f = 0; f < nfiles; f++)
-        free(g[f].code);
-    free(in);
-    free(sat);
-    free(stokes);
+    if (!st && bits_used)
+        *bits_used = J->bits;
+    free_codes(J);
+    free(J->in);
+    free(J->sat);
+    free(J->stokes);
+    free(J);
     return st;
 }
 
@@ -513,43 +660,15 @@ done:
 int cli_run_write_stokes(const cli_opts *o)
 {
     cli_image img;
-    tool_exr_channel *ch = NULL;
-    tool_exr_part part;
-    char err[512], comments[512];
-    const char *path = o->write_stokes;
-    struct stat st_out, st_in;
+    char comments[512];
     uint64_t nsat = 0;
     uint32_t bits = 0;
-    size_t c, f;
-    int rc;
+    int rc = cli_exr_output_check(o->write_stokes, o->inputs, o->input_count);
 
-    if (stat(path, &st_out) == 0) {
-        if (!S_ISREG(st_out.st_mode)) {
-            tool_error(path, "not a regular file (OpenEXR output must be seekable)");
-            return TOOL_EXIT_OUTPUT;
-        }
-        for (f = 0; f < o->input_count; f++)
-            if (stat(o->inputs[f], &st_in) == 0 && st_in.st_dev == st_out.st_dev && st_in.st_ino == st_out.st_ino) {
-                tool_error(path, "the output would overwrite the input");
-                return TOOL_EXIT_INPUT;
-            }
-    }
-    rc = cli_camera_image(o, &img, &nsat, &bits);
+    if (!rc)
+        rc = cli_camera_image(o, &img, &nsat, &bits);
     if (rc)
         return rc;
-    ch = calloc(img.channel_count, sizeof *ch);
-    if (!ch) {
-        cli_image_free(&img);
-        tool_error(path, "out of memory");
-        return TOOL_EXIT_INTERNAL;
-    }
-    for (c = 0; c < img.channel_count; c++) {
-        ch[c].name = img.names[c];
-        ch[c].data_f32 = img.data[c];
-        ch[c].pixel_type = TOOL_EXR_FLOAT;
-        ch[c].x_sampling = 1;
-        ch[c].y_sampling = 1;
-    }
     /* E.8: where the vectors came from, and that S3 was not measured */
     if (o->camera)
         snprintf(comments, sizeof comments,
@@ -568,17 +687,7 @@ int cli_run_write_stokes(const cli_opts *o)
                  "polvis camera input (spec Appendix E): %lu polariser angles, least squares, bits %u, black %u; "
                  "linear polarisers only: S3 not measured (absent, reads as 0); %llu saturated pixels (NaN)",
                  (unsigned long)o->angle_count, (unsigned)bits, (unsigned)o->black, (unsigned long long)nsat);
-    memset(&part, 0, sizeof part);
-    part.width = img.width;
-    part.height = img.height;
-    part.compression = 3; /* ZIP */
-    part.channel_count = img.channel_count;
-    part.channels = ch;
-    part.comments = comments;
-    rc = tool_exr_write(path, &part, 1, err, sizeof err);
-    if (rc)
-        tool_error(path, "%s", err);
-    free(ch);
+    rc = cli_image_write_exr(o->write_stokes, &img, comments);
     cli_image_free(&img);
     return rc;
 }

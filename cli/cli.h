@@ -71,6 +71,7 @@ typedef struct cli_opts {
     uint64_t max_pixels;
     int png_level;             /* --png-level 0..9 (default CLI_PNG_LEVEL_DEFAULT, 4) */
     uint64_t max_memory;       /* --max-memory BYTES (budget.h; default 1 GiB) */
+    uint64_t memory_held;      /* bytes a caller holds besides, counted against max_memory (glyphs.c) */
     /* camera input (camera.c, spec Appendix E) */
     uint32_t camera;               /* --camera: POLVIS_MOSAIC_*; 0 = not given */
     size_t angle_count;            /* --angles: number of angles (0 = not given) */

@@ -375,12 +375,41 @@ static int png_fail(cli_png *w, char *err, size_t err_size)
 
 /* ---- IDAT and IEND, written here (libpng writes the signature and the chunks before IDAT) ------- */
 
-static int idat_setup(cli_png *w, uint32_t width, char *err, size_t err_size)
+/* The jobs of a PNG `width` pixels wide: rows per job, and context rows kept for the next job. */
+static void job_geometry(uint32_t width, size_t *rowbytes, uint32_t *job_rows, uint32_t *ctx_max)
 {
     size_t target = CLI_PNG_JOB_BYTES;
-    w->rowbytes = (size_t)width * 3;
-    w->job_rows = (uint32_t)(w->rowbytes >= target ? 1 : target / w->rowbytes);
-    w->ctx_max = (uint32_t)((32768 + w->rowbytes) / (w->rowbytes + 1)) + 1;
+    *rowbytes = (size_t)width * 3;
+    *job_rows = (uint32_t)(*rowbytes >= target ? 1 : target / (*rowbytes ? *rowbytes : 1));
+    *ctx_max = (uint32_t)((32768 + *rowbytes) / (*rowbytes + 1)) + 1;
+}
+
+uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers)
+{
+    size_t rowbytes;
+    uint32_t job_rows, ctx_max;
+    uint64_t rows, filt, job, jobs, first;
+    job_geometry(width, &rowbytes, &job_rows, &ctx_max);
+    threads = threads < 1 ? 1 : threads > 64 ? 64 : threads;
+    rows = (uint64_t)ctx_max + job_rows;
+    filt = (uint64_t)job_rows * (rowbytes + 1);
+    job = sizeof(png_job) + rows * rowbytes + rows * (rowbytes + 1)   /* raw, filt */
+          + filt + filt / 8u + filt / 64u + 256u                      /* out: above any deflateBound */
+          + 2u * (uint64_t)rowbytes + 1u                              /* tmp, zrow while filtering */
+          + (300u << 10);                                             /* deflate's state: 256 KiB + */
+    /* idat_submit keeps at most `limit` jobs pending after a submit, plus the one being filled: with one
+     * thread, one job; else limit = threads while fewer PNGs than threads are open, 1 from then on. The
+     * PNGs are opened one after another, so the first threads - 1 of them may keep threads + 1 jobs
+     * (the rows given while they were fewer), the others 2. */
+    writers = writers ? writers : 1u;
+    first = threads <= 1 ? 0u : (writers < threads - 1u ? writers : threads - 1u);
+    jobs = threads <= 1 ? writers : first * (threads + 1u) + (writers - first) * 2u;
+    return (uint64_t)writers * (sizeof(cli_png) + (uint64_t)ctx_max * rowbytes) + jobs * job;
+}
+
+static int idat_setup(cli_png *w, uint32_t width, char *err, size_t err_size)
+{
+    job_geometry(width, &w->rowbytes, &w->job_rows, &w->ctx_max);
     w->tail = malloc((size_t)w->ctx_max * (w->rowbytes ? w->rowbytes : 1));
     w->adler = 1L;
     if (!w->tail) {

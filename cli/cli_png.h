@@ -36,6 +36,10 @@ typedef struct cli_png cli_png;
  * count, and up to `threads` jobs of each PNG are deflated at the same time. */
 /* Threads deflating PNG jobs (process-wide; 1: in the calling thread). Call before the first PNG. */
 void cli_png_set_threads(unsigned threads);
+/* The most bytes the jobs of `writers` PNGs of `width` pixels being written at the same time hold with
+ * `threads` threads (the rows, filtered rows and deflate output of each job in flight, deflate's state):
+ * for the memory budget (budget.c). */
+uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers);
 /* zlib level 0..9 of later PNGs. */
 void cli_png_set_level(int level);
 
