@@ -10,6 +10,7 @@
  * the channel's suffix above each tile (19.1). */
 #include "cli.h"
 
+#include "budget.h"
 #include "cli_png.h"
 #include "raster.h"
 #include "source.h"
@@ -235,6 +236,14 @@ static int gr_check_cell(const cli_opts *o, const cli_source *src)
     return 0;
 }
 
+/* Bytes per pixel of the whole-image buffers: gr_load's records and causes (and spread), the RGB plot
+ * and, for the spread modes, gr_plot's records. */
+static uint64_t whole_bytes_per_pixel(int want_spread)
+{
+    uint64_t rec = POLVIS_REDUCED_STRIDE * sizeof(double);
+    return rec + 1u + 3u + (want_spread ? 2u * sizeof(double) + rec : 0u);
+}
+
 /* --mode glyphs | dop-spread | aolp-spread without --per-channel */
 static int run_single(const cli_opts *o)
 {
@@ -243,11 +252,16 @@ static int run_single(const cli_opts *o)
     uint8_t *rgb = NULL;
     char err[512];
     double k;
+    const int spread = o->mode == CLI_MODE_DOP_SPREAD || o->mode == CLI_MODE_AOLP_SPREAD;
+    unsigned threads = o->threads;
     int st;
     memset(&G, 0, sizeof G);
     st = cli_source_open(o, &src);
     if (!st)
-        st = gr_load(&src, o->mode == CLI_MODE_DOP_SPREAD || o->mode == CLI_MODE_AOLP_SPREAD, o->threads, &G);
+        st = cli_budget_check_image(o, &src, (uint64_t)src.width * src.height * whole_bytes_per_pixel(spread),
+                                    src.width, src.height, &threads);
+    if (!st)
+        st = gr_load(&src, spread, threads, &G);
     if (!st) {
         gr_check_cell(o, &src);
         k = gr_exposure(o, &G);
@@ -268,97 +282,148 @@ static int run_single(const cli_opts *o)
     return st;
 }
 
-/* --per-channel (19.1): one tile per channel of the layout, in channel order, ceil(sqrt(n)) columns,
- * each tile under a label strip holding the channel's suffix; a 4-pixel black gutter. */
+enum { GUTTER = 4 };
+
+/* The sheet of --per-channel: one tile per channel of the layout, in channel order, ceil(sqrt(n))
+ * columns, each tile under a label strip holding the channel's suffix; a 4-pixel black gutter. */
+typedef struct pc_sheet {
+    uint32_t n, cols, rows, w, h, th; /* channels; the grid; a tile's image; a tile with its label */
+    uint64_t sheet_w, sheet_h;
+    char **suffix;                    /* n copies (the base source's layout owns the originals) */
+} pc_sheet;
+
+static void pc_free(pc_sheet *P)
+{
+    uint32_t i;
+    for (i = 0; P->suffix && i < P->n; i++)
+        free(P->suffix[i]);
+    free(P->suffix);
+    P->suffix = NULL;
+}
+
+/* The grid and the suffixes from the base source. 0, TOOL_EXIT_INPUT or TOOL_EXIT_INTERNAL (message). */
+static int pc_plan(const cli_source *base, pc_sheet *P)
+{
+    uint32_t i;
+    memset(P, 0, sizeof *P);
+    P->n = polvis_layout_channel_count(base->layout);
+    P->w = base->width;
+    P->h = base->height;
+    P->cols = 1;
+    while (P->cols * P->cols < P->n)
+        P->cols++;
+    P->rows = P->n ? (P->n + P->cols - 1) / P->cols : 1;
+    P->th = P->h + cli_label_height();
+    P->sheet_w = (uint64_t)P->cols * (P->w + GUTTER) - GUTTER;
+    P->sheet_h = (uint64_t)P->rows * (P->th + GUTTER) - GUTTER;
+    if (P->sheet_w + GUTTER > CLI_RGB8_MAX_SIDE || P->sheet_h + GUTTER > CLI_RGB8_MAX_SIDE) {
+        tool_error(base->label, "--per-channel: the sheet of %u tiles of %ux%u would exceed %u pixels a side",
+                   (unsigned)P->n, (unsigned)P->w, (unsigned)P->h, CLI_RGB8_MAX_SIDE);
+        return TOOL_EXIT_INPUT;
+    }
+    P->suffix = calloc(P->n ? P->n : 1, sizeof *P->suffix);
+    for (i = 0; P->suffix && i < P->n; i++) {
+        const char *sfx = polvis_layout_channel_suffix(base->layout, i);
+        size_t len = strlen(sfx ? sfx : "S0");
+        if (!(P->suffix[i] = malloc(len + 1)))
+            break;
+        memcpy(P->suffix[i], sfx ? sfx : "S0", len + 1);
+    }
+    if (!P->suffix || i < P->n) {
+        tool_error(base->label, "out of memory (--per-channel)");
+        return TOOL_EXIT_INTERNAL;
+    }
+    return 0;
+}
+
+/* What the sheet run holds while each channel's source is opened and read: the sheet, one tile's RGB,
+ * a label strip. */
+static uint64_t pc_held(const pc_sheet *P)
+{
+    return P->sheet_w * P->sheet_h * 3u + (uint64_t)P->w * P->h * 3u + (uint64_t)P->w * cli_label_height() * 3u;
+}
+
+/* Tile i: the source opened with a CHANNEL reduction (4.2), plotted into rgb, blitted under its label. */
+static int pc_tile(const cli_opts *o, const pc_sheet *P, uint32_t i, double k, unsigned threads, cli_rgb8 *sheet,
+                   uint8_t *rgb)
+{
+    cli_source src;
+    glyph_run G;
+    cli_rgb8 tile, label;
+    cli_opts oc = *o;
+    char err[512];
+    int st;
+    memset(&G, 0, sizeof G);
+    oc.channel = P->suffix[i];
+    oc.have_band = 0;
+    oc.memory_held = o->memory_held + pc_held(P); /* a camera input is decoded again (camera.c's budget) */
+    st = cli_source_open(&oc, &src);
+    if (!st)
+        st = gr_load(&src, 0, threads, &G);
+    if (!st && (st = gr_plot(&oc, &G, k, rgb, err, sizeof err)) != 0)
+        tool_error(src.label, "%s", err);
+    if (!st) {
+        tile.width = P->w;
+        tile.height = P->h;
+        tile.pixels = rgb;
+        memset(&label, 0, sizeof label);
+        if (cli_label_strip(P->w, P->suffix[i], &label) != 0) {
+            tool_error(src.label, "out of memory (label)");
+            st = TOOL_EXIT_INTERNAL;
+        } else {
+            int64_t x0 = (int64_t)(i % P->cols) * (P->w + GUTTER), y0 = (int64_t)(i / P->cols) * (P->th + GUTTER);
+            cli_blit(sheet, &label, x0, y0);
+            cli_blit(sheet, &tile, x0, y0 + label.height);
+            cli_rgb8_free(&label);
+        }
+    }
+    gr_free(&G);
+    cli_source_free(&src);
+    return st;
+}
+
+/* --per-channel (19.1). The memory budget: the base source read once for k (its records), then per
+ * tile one channel's source and records besides the sheet (pc_held), the sheet written as one PNG. */
 static int run_per_channel(const cli_opts *o)
 {
-    enum { GUTTER = 4 };
-    cli_source base, src;
+    cli_source base;
     glyph_run G;
-    cli_rgb8 sheet, label;
-    cli_opts oc;
+    cli_rgb8 sheet;
+    pc_sheet P;
     uint8_t *rgb = NULL;
-    char err[512], **suffix = NULL;
     double k = 1.0;
-    uint32_t n, i, cols, rows, tw, th, w, h;
+    unsigned threads = o->threads;
+    uint32_t i;
     int st;
     memset(&G, 0, sizeof G);
     memset(&sheet, 0, sizeof sheet);
+    memset(&P, 0, sizeof P);
     st = cli_source_open(o, &base);
-    if (st) {
-        cli_source_free(&base);
-        return st;
-    }
-    n = polvis_layout_channel_count(base.layout);
-    w = base.width;
-    h = base.height;
+    if (!st)
+        st = pc_plan(&base, &P);
+    if (!st)
+        st = cli_budget_check_image(o, &base, (uint64_t)P.w * P.h * whole_bytes_per_pixel(0) + pc_held(&P),
+                                    P.sheet_w, P.sheet_h, &threads);
     /* the grey, hence k, is independent of the reduction (9.1): one k for every tile */
-    st = gr_load(&base, 0, o->threads, &G);
+    if (!st)
+        st = gr_load(&base, 0, threads, &G);
     if (!st)
         k = gr_exposure(o, &G);
     gr_free(&G);
-    suffix = calloc(n ? n : 1, sizeof *suffix);
-    if (!st && !suffix)
-        st = TOOL_EXIT_INTERNAL;
-    for (i = 0; !st && i < n; i++) {
-        const char *s = polvis_layout_channel_suffix(base.layout, i);
-        size_t len = strlen(s ? s : "S0");
-        if (!(suffix[i] = malloc(len + 1)))
-            st = TOOL_EXIT_INTERNAL;
-        else
-            memcpy(suffix[i], s ? s : "S0", len + 1);
+    if (base.is_mem) { /* not read again: only its layout is used from here on */
+        cli_image_free(&base.img);
+        base.names = NULL;
     }
-    cols = 1;
-    while (cols * cols < n)
-        cols++;
-    rows = n ? (n + cols - 1) / cols : 1;
-    tw = w;
-    th = h + cli_label_height();
-    if (!st && ((uint64_t)cols * (tw + GUTTER) > CLI_RGB8_MAX_SIDE
-                || (uint64_t)rows * (th + GUTTER) > CLI_RGB8_MAX_SIDE)) {
-        tool_error(base.label, "--per-channel: the sheet of %u tiles of %ux%u would exceed %u pixels a side",
-                   (unsigned)n, (unsigned)w, (unsigned)h, CLI_RGB8_MAX_SIDE);
-        st = TOOL_EXIT_INPUT;
-    }
-    if (!st && cli_rgb8_alloc(&sheet, cols * (tw + GUTTER) - GUTTER, rows * (th + GUTTER) - GUTTER, cli_black) != 0)
-        st = TOOL_EXIT_INTERNAL;
-    if (!st && !(rgb = malloc((size_t)3 * w * h + 1)))
-        st = TOOL_EXIT_INTERNAL;
-    if (st == TOOL_EXIT_INTERNAL)
+    if (!st && (cli_rgb8_alloc(&sheet, (uint32_t)P.sheet_w, (uint32_t)P.sheet_h, cli_black) != 0
+                || !(rgb = malloc((size_t)3 * P.w * P.h + 1)))) {
         tool_error(base.label, "out of memory (--per-channel)");
-    for (i = 0; !st && i < n; i++) {
-        cli_rgb8 tile;
-        oc = *o;
-        oc.channel = suffix[i];
-        oc.have_band = 0;
-        st = cli_source_open(&oc, &src);
-        if (!st)
-            st = gr_load(&src, 0, o->threads, &G);
-        if (!st && (st = gr_plot(&oc, &G, k, rgb, err, sizeof err)) != 0)
-            tool_error(src.label, "%s", err);
-        if (!st) {
-            tile.width = w;
-            tile.height = h;
-            tile.pixels = rgb;
-            memset(&label, 0, sizeof label);
-            if (cli_label_strip(w, suffix[i], &label) != 0) {
-                tool_error(src.label, "out of memory (label)");
-                st = TOOL_EXIT_INTERNAL;
-            } else {
-                int64_t x0 = (int64_t)(i % cols) * (tw + GUTTER), y0 = (int64_t)(i / cols) * (th + GUTTER);
-                cli_blit(&sheet, &label, x0, y0);
-                cli_blit(&sheet, &tile, x0, y0 + label.height);
-                cli_rgb8_free(&label);
-            }
-        }
-        gr_free(&G);
-        cli_source_free(&src);
+        st = TOOL_EXIT_INTERNAL;
     }
+    for (i = 0; !st && i < P.n; i++)
+        st = pc_tile(o, &P, i, k, threads, &sheet, rgb);
     if (!st)
         st = gr_write(o, &base, k, "per-channel", "per-channel", sheet.pixels, sheet.width, sheet.height);
-    for (i = 0; suffix && i < n; i++)
-        free(suffix[i]);
-    free(suffix);
+    pc_free(&P);
     free(rgb);
     cli_rgb8_free(&sheet);
     cli_source_free(&base);
