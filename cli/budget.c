@@ -65,7 +65,7 @@ static uint64_t mem_image(const cli_source *src)
 uint64_t cli_budget_bytes(const cli_opts *o, const cli_source *src, const cli_plot *plots, size_t n_plots,
                           unsigned threads, uint64_t extra)
 {
-    uint64_t bands, window, total = sat_add(sat_add(CLI_BUDGET_FIXED, o->memory_held), mem_image(src));
+    uint64_t bands, window, widest = 0, total = sat_add(sat_add(CLI_BUDGET_FIXED, o->memory_held), mem_image(src));
     int sheet = 0;
     size_t i;
     if (src->producer.band_rows == 0)
@@ -85,10 +85,13 @@ uint64_t cli_budget_bytes(const cli_opts *o, const cli_source *src, const cli_pl
         if (plots[i].want_tile)
             out = sat_add(out, (uint64_t)SHEET_TILE_MAX * SHEET_TILE_MAX * 3u + SHEET_TILE_MAX * 3u * 8u);
         sheet |= plots[i].want_tile;
-        /* the deflate jobs in flight (cli_png.c), all the plots' PNGs being open together */
-        out = sat_add(out, cli_png_memory(clamp32(w), threads, (unsigned)(n_plots > 4096 ? 4096 : n_plots)));
+        if (w > widest)
+            widest = w;
         total = sat_add(total, out);
     }
+    /* the deflate jobs in flight (cli_png.c), all the plots' PNGs open together, each counted as the widest */
+    if (n_plots)
+        total = sat_add(total, cli_png_memory(clamp32(widest), threads, (unsigned)(n_plots > 4096 ? 4096 : n_plots)));
     if (sheet) /* the keys and the contact sheet are written one at a time, after the plots */
         total = sat_add(total, cli_png_memory(CLI_BUDGET_KEY_WIDTH, threads, 1));
     total = sat_add(total, extra);

@@ -388,23 +388,24 @@ uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers)
 {
     size_t rowbytes;
     uint32_t job_rows, ctx_max;
-    uint64_t rows, filt, job, jobs, first;
+    uint64_t rows, raw, full, run, jobs, first;
     job_geometry(width, &rowbytes, &job_rows, &ctx_max);
     threads = threads < 1 ? 1 : threads > 64 ? 64 : threads;
-    rows = (uint64_t)ctx_max + job_rows;
-    filt = (uint64_t)job_rows * (rowbytes + 1);
-    job = sizeof(png_job) + rows * rowbytes + rows * (rowbytes + 1)   /* raw, filt */
-          + filt + filt / 8u + filt / 64u + 256u                      /* out: above any deflateBound */
-          + 2u * (uint64_t)rowbytes + 1u                              /* tmp, zrow while filtering */
-          + (300u << 10);                                             /* deflate's state: 256 KiB + */
-    /* idat_submit keeps at most `limit` jobs pending after a submit, plus the one being filled: with one
-     * thread, one job; else limit = threads while fewer PNGs than threads are open, 1 from then on. The
-     * PNGs are opened one after another, so the first threads - 1 of them may keep threads + 1 jobs
-     * (the rows given while they were fewer), the others 2. */
     writers = writers ? writers : 1u;
-    first = threads <= 1 ? 0u : (writers < threads - 1u ? writers : threads - 1u);
-    jobs = threads <= 1 ? writers : first * (threads + 1u) + (writers - first) * 2u;
-    return (uint64_t)writers * (sizeof(cli_png) + (uint64_t)ctx_max * rowbytes) + jobs * job;
+    rows = (uint64_t)ctx_max + job_rows;
+    raw = sizeof(png_job) + rows * rowbytes;                                 /* a job being filled */
+    full = raw + rows * (rowbytes + 1) + (uint64_t)job_rows * (rowbytes + 1) * 9u / 8u + 256u; /* + filt, out */
+    run = 2u * (uint64_t)rowbytes + 1u + (300u << 10); /* running: tmp, zrow, deflate's state (256 KiB +) */
+    if (threads <= 1) /* each PNG fills one job; one is deflated at a time, in the calling thread */
+        return (uint64_t)writers * (sizeof(cli_png) + (uint64_t)ctx_max * rowbytes + raw) + full + run;
+    /* idat_submit keeps at most `limit` jobs pending after a submit, and one is being filled: limit =
+     * threads while fewer PNGs than threads are open, 1 from then on. The PNGs are opened one after
+     * another, so the first threads - 1 may keep threads + 1 jobs (rows given while they were fewer),
+     * the others 2. At most threads + 1 run at once (the workers, and the caller in pool_wait). */
+    first = writers < threads - 1u ? writers : threads - 1u;
+    jobs = first * (threads + 1u) + (writers - first) * 2u;
+    return (uint64_t)writers * (sizeof(cli_png) + (uint64_t)ctx_max * rowbytes) + jobs * full
+           + (threads + 1u) * run;
 }
 
 static int idat_setup(cli_png *w, uint32_t width, char *err, size_t err_size)

@@ -2771,6 +2771,170 @@ def t_bounds_channel_count(c):
 
 
 
+# -- issue 12, the rest: camera input, the whole-image plots and the PNG deflate jobs under the budget --
+def gray_png_header(path, w, h, depth=16):
+    """A greyscale PNG whose IHDR says w x h, holding no image data (an empty zlib stream): a header that
+    claims a size, as a hostile or truncated file does."""
+    def chunk(t, d):
+        return struct.pack(">I", len(d)) + t + d + struct.pack(">I", zlib.crc32(t + d) & 0xFFFFFFFF)
+    with open(path, "wb") as f:
+        f.write(b"\x89PNG\r\n\x1a\n" + chunk(b"IHDR", struct.pack(">IIBBBBB", w, h, depth, 0, 0, 0, 0)) +
+                chunk(b"IDAT", zlib.compress(b"")) + chunk(b"IEND", b""))
+    return path
+
+
+def sanitised(c):
+    """1 when polvis-c is an AddressSanitizer build (make san): its resident size is not the program's."""
+    if "sanitised" not in c.cache:
+        with open(c.polvis, "rb") as f:
+            c.cache["sanitised"] = b"__asan_init" in f.read()
+    return c.cache["sanitised"]
+
+
+# A child's peak resident size (ru_maxrss) includes what its parent had when it forked (and, with vfork,
+# the parent's whole memory), so polvis-c is started from this small Python process, not from the runner.
+RSS_HELPER = r"""
+import os, subprocess, sys
+p = subprocess.Popen(sys.argv[1:], stdout=subprocess.DEVNULL)
+_, status, ru = os.wait4(p.pid, 0)
+sys.stdout.write("%d %d\n" % (os.waitstatus_to_exitcode(status), ru.ru_maxrss * 1024))
+"""
+
+
+def run_rss(c, args):
+    """Runs polvis-c; (exit status, stderr, peak resident bytes of polvis-c itself)."""
+    rc, out, err = c.run([sys.executable, "-c", RSS_HELPER, c.polvis] + [str(a) for a in args])
+    check(rc == 0 and len(out.split()) == 2, "the resident-size helper failed: %d %r %s" % (rc, out, err[:200]))
+    rc, rss = map(int, out.split())
+    if rc < 0:
+        raise Fail("polvis-c killed by signal %d: %s" % (-rc, err.strip()[:200]))
+    return rc, err, rss
+
+
+def limit_named(err):
+    """The N of 'raise it with --max-memory NM' in a refusal (the need, rounded up to MiB)."""
+    m = re.search(r"raise it with --max-memory ([0-9]+)M\)", err)
+    check(m, "no 'raise it with --max-memory NM' in %r" % err)
+    return int(m.group(1))
+
+
+def within_budget(c, args, out, limit_mib, what, refused_mib=48):
+    """args run with --max-memory LIMIT_MIB M: refused (exit 2, one line naming --max-memory, nothing
+    written, less than REFUSED_MIB resident) as LIMIT_MIB is too low; then at the need the message names,
+    it runs and its peak resident size is within that limit. Returns that need in MiB."""
+    rc, err, rss = run_rss(c, args + ["--max-memory", "%dM" % limit_mib, "-o", out])
+    check(rc == 2 and "--max-memory" in err and len(err.strip().splitlines()) == 1,
+          "%s with --max-memory %dM: exit %d, want 2 naming --max-memory (%s)" % (what, limit_mib, rc, err.strip()[:300]))
+    check(not os.path.exists(out), "%s: an output was written by a refused run" % what)
+    if not sanitised(c):
+        check(rss < refused_mib << 20, "%s: refused after %.0f MiB resident (want < %d)" % (what, rss / 2 ** 20,
+                                                                                          refused_mib))
+    need = limit_named(err)
+    rc, err, rss = run_rss(c, args + ["--max-memory", "%dM" % need, "-o", out])
+    check(rc == 0, "%s with --max-memory %dM (the need named): exit %d (%s)" % (what, need, rc, err.strip()[:300]))
+    if not sanitised(c):
+        check(rss <= need << 20, "%s: %.1f MiB resident, over its budget of %d MiB" % (what, rss / 2 ** 20, need))
+    return need
+
+
+@test("bounds-camera-png-header")
+def t_bounds_camera_header(c):
+    # issue 12: camera input allocated from the PNG's IHDR without the budget (the codes and row buffers,
+    # then 32 bytes a pixel of intensities and as many of Stokes vectors), and found a mismatch of frame
+    # sizes in --angles only after decoding the frames before it. A 16384 x 16384 header (2^28 pixels,
+    # the default --max-pixels) with no data gave "corrupt PNG" after 1 GiB of buffers; now every header is
+    # read first and checked: --max-pixels, the frames' sizes, --max-memory.
+    from cli_camera_tests import write_gray_png
+    d = c.newdir("camhdr")
+    huge = gray_png_header(os.path.join(d, "huge.png"), 16384, 16384)
+    check(os.path.getsize(huge) < 100, "header of %d bytes" % os.path.getsize(huge))
+    small = os.path.join(d, "small.png")
+    write_gray_png(small, 4, 4, [[100] * 4] * 4)
+    for cam in ("sony-mono", "sony-rgb"):
+        err = bad_case(c, ["--camera", cam, huge, "--mode", "dop"], 2, needle="--max-memory")
+        check(err.startswith("polvis-c: " + huge + ": needs about ") and "16384x16384" in err and "MiB" in err,
+              "message %r" % err)
+    bad_case(c, ["--camera", "sony-mono", "--max-pixels", "1000", huge, "--mode", "dop"], 2, needle="--max-pixels")
+    err = bad_case(c, ["--angles", "0,60,120", huge, small, small, "--mode", "dop"], 2, needle="exposures must match")
+    check(err.startswith("polvis-c: " + small + ": 4x4 pixels, but " + huge), "message %r" % err)
+    err = bad_case(c, ["--angles", "0,60,120", huge, huge, huge, "--mode", "glyphs"], 2, needle="3 exposures")
+    out = os.path.join(d, "s.exr")
+    rc, _, err = c.pv("--camera", "sony-rgb", huge, "--write-stokes", out)
+    check(rc == 2 and "--max-memory" in err and not os.path.exists(out), "--write-stokes: exit %d %s" % (rc, err))
+
+
+@test("bounds-camera-memory-rss")
+def t_bounds_camera_rss(c):
+    # A real 1536 x 1536 mosaic (a 2 KB PNG) is about 65 bytes a pixel while it is demosaiced (150 MiB):
+    # with --max-memory 96M it ran (and was resident far beyond it); now it is refused before decoding,
+    # and at the need the message names it runs within it (peak resident size by wait4).
+    from cli_camera_tests import write_gray_png
+    d = c.newdir("camrss")
+    p = os.path.join(d, "mosaic.png")
+    write_gray_png(p, 1536, 1536, [[0] * 1536] * 1536, depth=8)
+    within_budget(c, ["--camera", "sony-mono", p, "--mode", "dop", "-j", "2"], os.path.join(d, "o.png"), 96,
+                  "sony-mono 1536x1536")
+
+
+@test("bounds-glyphs")
+def t_bounds_glyphs(c):
+    # issue 12's budget left out --mode glyphs, the spread modes and --per-channel: records of the whole
+    # image (40 bytes a pixel, 16 more of spread), the plot, the sheet; and libpng's side limit (exit 5).
+    # An 8192 x 8192 header (60 bytes of ZIP chunk table per 16 rows, no data) got its buffers and failed
+    # in the decode; now it is refused from the header, naming the option.
+    p = hostile(c, "glyph8k.exr", exr_header(8192, 8192, [("S0", 1), ("S1", 1), ("S2", 1), ("S3", 1)], compression=3))
+    for args in (["--mode", "glyphs"], ["--mode", "dop-spread"], ["--mode", "aolp-spread"],
+                 ["--mode", "dop", "--per-channel"], ["--mode", "glyphs", "--per-channel"]):
+        err = bad_case(c, args + [p], 2, needle="--max-memory")
+        check("8192x8192 pixels" in err, "%s: message %r" % (args, err))
+    q = hostile(c, "glyphw.exr", exr_header(1000001, 1, [("S0", 1), ("S1", 1), ("S2", 1), ("S3", 1)]))
+    for mode in ("glyphs", "dop-spread"):
+        bad_case(c, ["--mode", mode, q], 2, needle="libpng")
+
+
+@test("bounds-spread-memory-rss")
+def t_bounds_spread_rss(c):
+    # A real stack of three 1280 x 1024 exposures in --mode dop-spread: its camera decoding fits in
+    # --max-memory 120M, but the whole-image records, spread and plot (about 110 bytes a pixel) do not.
+    # It ran and was resident beyond the limit; now it is refused before reading, and at the need the
+    # message names it runs within it.
+    from cli_camera_tests import write_gray_png
+    d = c.newdir("spreadrss")
+    files = []
+    for i in range(3):
+        files.append(os.path.join(d, "e%d.png" % i))
+        write_gray_png(files[-1], 1280, 1024, [[(i * 50 + x // 64) % 250 for x in range(1280)]] * 1024, depth=8)
+    need = within_budget(c, ["--angles", "0,45,90"] + files + ["--mode", "dop-spread", "-j", "2"],
+                         os.path.join(d, "o.png"), 120, "dop-spread 1280x1024", refused_mib=120)
+    check(need > 120, "need %d MiB" % need)
+
+
+@test("bounds-png-deflate-jobs")
+def t_bounds_png_jobs(c):
+    # issue 12: the band-parallel deflate of cli_png.c keeps up to -j jobs of each PNG in flight, each
+    # holding its rows, two rows of context and their filtered copies; the budget did not count them.
+    # A 1388 x 16 mosaic swept over 360 polariser angles is a PNG 499680 pixels wide (rows of 1.5 MB):
+    # with -j 64 all 16 jobs stayed in flight, 130 MiB resident under --max-memory 112M. Now the budget
+    # counts them per output and thread, and lowers the thread count until they fit. The file is the
+    # same whatever -j.
+    from cli_camera_tests import write_gray_png
+    d = c.newdir("pngjobs")
+    p = os.path.join(d, "wide.png")
+    write_gray_png(p, 1388, 16, [[(x * 7 + y) % 200 for x in range(1388)] for y in range(16)], depth=8)
+    args = ["--camera", "sony-mono", p, "--mode", "polariser", "--polariser-sweep", "360"]
+    o64, o1 = os.path.join(d, "j64.png"), os.path.join(d, "j1.png")
+    rc, err, rss = run_rss(c, args + ["-j", "64", "--max-memory", "112M", "-o", o64])
+    check(rc == 0, "-j 64 --max-memory 112M: exit %d (%s)" % (rc, err.strip()[:300]))
+    if not sanitised(c):
+        check(rss <= 112 << 20, "-j 64: %.1f MiB resident, over --max-memory 112M" % (rss / 2 ** 20))
+    c.pv_ok(*(args + ["-j", "1", "-o", o1]))
+    with open(o64, "rb") as f64, open(o1, "rb") as f1:
+        check(f64.read() == f1.read(), "-j 64 and -j 1 wrote different files")
+    with open(o1, "rb") as f:
+        check(struct.unpack(">II", f.read(24)[16:24]) == (499680, 16), "PNG size")
+
+
+
 # ---- Output faults (issue 12) ------------------------------------------------------------------------
 def full_node(c):
     d = c.newdir("fullnode")
