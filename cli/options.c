@@ -14,6 +14,7 @@
 #include "outputs.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdarg.h>
@@ -152,11 +153,19 @@ static int opt_exposure(cli_opts *o, const char *v)
     if (o->have_exposure)
         return cli_usage_error("--exposure given twice");
     o->have_exposure = 1;
-    if (strcmp(v, "auto") == 0)
+    if (strcmp(v, "auto") == 0) {
         o->exposure_auto = 1;
-    else if (parse_double(v, NULL, &o->exposure) != 0 || !isfinite(o->exposure) || !(o->exposure > 0))
-        return cli_usage_error("bad exposure '%s' (a finite number > 0, or auto)", v);
-    return 0;
+        return 0;
+    }
+    if (parse_double(v, NULL, &o->exposure) == 0 && isfinite(o->exposure) && o->exposure >= DBL_MIN)
+        return 0;
+    /* Every subnormal is refused (spec 9.5 and the option table of Appendix D: a result that underflows
+     * into the subnormals), not only those for which strtod reports ERANGE: glibc's strtod gives an exactly
+     * representable subnormal such as 0x1p-1074 without it. The bindings refuse them too. */
+    if (o->exposure > 0 && o->exposure < DBL_MIN)
+        return cli_usage_error("bad exposure '%s' (subnormal: the smallest exposure is the smallest normal "
+                               "number, 2.2250738585072014e-308)", v);
+    return cli_usage_error("bad exposure '%s' (a finite number > 0, or auto)", v);
 }
 
 static int opt_channel(cli_opts *o, const char *v)

@@ -1585,6 +1585,22 @@ def t_bad_exposure(c):
     check(not os.path.exists(o), "output written on a bad exposure")
 
 
+@test("bad-exposure-subnormal")
+def t_bad_exposure_subnormal(c):
+    # Noticed in issue 12's work: polvis-c refused the subnormal exposures for which strtod reports ERANGE
+    # (5e-324, 1e-310) but took an exactly representable one written in hexadecimal (0x1p-1074, the
+    # smallest subnormal, 0x0.fffffffffffffp-1022, the largest), which the bindings refuse. Every
+    # subnormal is refused now, naming the smallest exposure; DBL_MIN = 2^-1022 is the smallest accepted.
+    g = good_mono(c)
+    o = os.path.join(c.newdir("e"), "o.png")
+    for v in ("0x1p-1074", "0x0.fffffffffffffp-1022", "0x1p-1050", "5e-324", "1e-310", "2.2250738585072009e-308"):
+        usage_case(c, ["--mode", "dop", "--exposure", v, g, "-o", o], needle="subnormal")
+        check(not os.path.exists(o), "output written for --exposure %s" % v)
+    for v, rec in (("0x1p-1022", "2.2250738585072014e-308"), ("2.2250738585072014e-308", "2.2250738585072014e-308")):
+        png = render(c, g, "--mode", "dop", "--overlay", "direct", "--exposure", v)
+        check(png.text.get("polvis:exposure") == rec, "--exposure %s recorded as %r" % (v, png.text.get("polvis:exposure")))
+
+
 @test("strict-flagged-pixels")
 def t_strict(c):
     vecs = [(1.0, 0.0, 0.0, 0.0), (1.0, 2.0, 0.0, 0.0)]

@@ -86,6 +86,15 @@ def _quiet_stderr() -> Iterator[None]:
         os.close(saved)
 
 
+def _number(text: str) -> float:
+    """K as polvis-c reads --exposure with strtod: a decimal number, or a hexadecimal floating constant
+    such as 0x1p-2 (float.fromhex). ValueError when it is neither."""
+    try:
+        return float(text)
+    except ValueError:
+        return float.fromhex(text)
+
+
 def _fail(status: int, message: str) -> int:
     sys.stderr.write("%s: %s\n" % (PROG, message))
     return status
@@ -98,12 +107,14 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         exposure: Exposure = "auto"
     else:
         try:
-            exposure = float(args.exposure)
+            exposure = _number(args.exposure)
         except ValueError:
             return _fail(EXIT_USAGE, "--exposure: not a number or 'auto': %r" % args.exposure)
+        except OverflowError:  # float.fromhex of a hexadecimal constant beyond DBL_MAX
+            exposure = float("inf")
         if not (exposure == exposure and exposure > 0 and exposure != float("inf")):
             return _fail(EXIT_USAGE, "--exposure: must be finite and > 0: %r" % args.exposure)
-        if exposure < sys.float_info.min:  # as polvis-c, whose strtod reports ERANGE for a subnormal
+        if exposure < sys.float_info.min:  # as polvis-c, which refuses every subnormal (decimal or hex)
             return _fail(EXIT_USAGE, "--exposure: %r is subnormal (below %r), which polvis-c refuses too"
                          % (args.exposure, sys.float_info.min))
     reduction: Reduction = "mean"

@@ -108,8 +108,9 @@ def _overlay(overlay: Any) -> int:
 
 
 #: The explicit exposures polvis-c accepts (spec R8: finite and > 0): `--exposure` is read with strtod,
-#: which reports ERANGE for a result that overflows or underflows into the subnormals, so the CLI
-#: takes exactly the normal binary64 numbers DBL_MIN <= k <= DBL_MAX. The binding uses the same range.
+#: which reports ERANGE for a result that overflows or underflows into the subnormals, and polvis-c
+#: refuses the exact subnormals strtod gives without it too (hexadecimal ones such as 0x1p-1074), so the
+#: CLI takes exactly the normal binary64 numbers DBL_MIN <= k <= DBL_MAX. The binding uses the same range.
 EXPOSURE_MIN = sys.float_info.min   # 2.2250738585072014e-308
 EXPOSURE_MAX = sys.float_info.max   # 1.7976931348623157e+308
 

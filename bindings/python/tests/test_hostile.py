@@ -5,7 +5,8 @@ polvis-c's; the PNG writer writes only valid text chunks.
 Expected values come from the PNG specification (11.3.4.2: keywords), spec 11 (values as UTF-8
 bytes, as polvis-c writes them), from the C library's
 strtod rule that polvis-c applies to --exposure (ERANGE on overflow and on underflow into the
-subnormals), and from polvis-c itself for the cross-check.
+subnormals; every subnormal refused, the exact hexadecimal ones too), and from polvis-c itself for the
+cross-check.
 """
 from __future__ import annotations
 
@@ -64,8 +65,10 @@ def test_exposure_range_is_polvis_cs(polvis_c) -> None:
     """The binding accepts a float k exactly when polvis-c accepts --exposure '%.17g' % k."""
     ks = [5e-324, 1e-320, LARGEST_SUBNORMAL, DBL_MIN, 1e-300, 0.5, 1.0, 3.5, 1e300, DBL_MAX,
           float("inf"), float("nan"), 0.0, -0.0, -1.0]
-    for k in ks:
-        text = "%.17g" % k
+    texts = [("%.17g" % k, k) for k in ks]
+    # hexadecimal: strtod gives an exact subnormal (0x1p-1074) without ERANGE; polvis-c refuses it too
+    texts += [(k.hex(), k) for k in ks if k == k and abs(k) != float("inf")]
+    for text, k in texts:
         p = subprocess.run([str(polvis_c), "--exposure", text], capture_output=True, timeout=30)
         cli_ok = b"bad exposure" not in p.stderr
         try:
@@ -198,11 +201,24 @@ def test_rendering_with_a_non_latin1_suffix_writes_its_png() -> None:
     assert text[b"polvis:mode"] == (b"tEXt", b"polvis:mode\0dop")
 
 
-def test_command_line_exposure(tmp_path) -> None:
-    """`python -m polvis --exposure 5e-324` is a usage error, as in polvis-c."""
-    p = subprocess.run([sys.executable, "-m", "polvis", "--exposure", "5e-324", "--mode", "dop",
+@pytest.mark.parametrize("text", ["5e-324", "0x1p-1074", "0x0.fffffffffffffp-1022", "0x1p2000", "0x"])
+def test_command_line_exposure(tmp_path, text) -> None:
+    """`python -m polvis --exposure 5e-324` (or an exact hexadecimal subnormal, or a hexadecimal number
+    beyond DBL_MAX) is a usage error, as in polvis-c."""
+    p = subprocess.run([sys.executable, "-m", "polvis", "--exposure", text, "--mode", "dop",
                         str(tmp_path / "in.exr"), "-o", str(tmp_path / "out.png")],
                        capture_output=True, timeout=60)
     assert p.returncode == 1, p.stderr
     assert b"exposure" in p.stderr
+    if "p-10" in text or "e-" in text:
+        assert b"subnormal" in p.stderr, p.stderr
     assert not (tmp_path / "out.png").exists()
+
+
+def test_command_line_hex_exposure_read_as_polvis_c(tmp_path) -> None:
+    """A hexadecimal exposure that polvis-c takes (0x1p-1022 = DBL_MIN) is not a usage error: the run
+    gets as far as the missing input (exit 2)."""
+    p = subprocess.run([sys.executable, "-m", "polvis", "--exposure", "0x1p-1022", "--mode", "dop",
+                        str(tmp_path / "in.exr"), "-o", str(tmp_path / "out.png")],
+                       capture_output=True, timeout=60)
+    assert p.returncode == 2, p.stderr
