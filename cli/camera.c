@@ -457,7 +457,8 @@ static uint64_t camera_need(const cam_job *J)
     per = max3(codes, 2u * f + in + 1u, (J->o->camera ? 32u * c : 8u * f) + 1u + stokes);
     if (per < 1u + stokes + img)
         per = 1u + stokes + img;
-    return n * per + 8u * (uint64_t)J->h + (uint64_t)J->nfiles * 4096u;
+    /* and, while one file is decoded: its row pointers, libpng's own rows and inflate state */
+    return n * per + 8u * (uint64_t)J->h + 4u * 2u * (uint64_t)J->w + (64u << 10) + (uint64_t)J->nfiles * 4096u;
 }
 
 /* The memory budget (--max-memory), before anything is decoded. */

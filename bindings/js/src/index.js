@@ -206,11 +206,18 @@ function filterValue(spec) {
                  `sweep:N with N in 1..${MAX_SWEEP})`);
 }
 
+// The smallest explicit exposure: DBL_MIN. polvis-c refuses every subnormal --exposure (spec 9.5 and
+// Appendix D), and so do the Python binding and this one.
+const EXPOSURE_MIN = 2.2250738585072014e-308;
+
 function exposureValue(k) {
   if (k === undefined || k === null) return 1;
   if (k === 'auto') return 'auto';
   if (typeof k !== 'number' || !Number.isFinite(k) || !(k > 0))
     throw badParam(`exposure must be a finite number > 0 or 'auto'; got ${JSON.stringify(k)}`);
+  if (k < EXPOSURE_MIN)
+    throw badParam(`exposure ${k} is subnormal: polvis-c refuses it, and so does the binding (the smallest ` +
+                   `exposure is ${EXPOSURE_MIN})`);
   return k;
 }
 

@@ -12,6 +12,23 @@ import { ADAPTER, CORPUS, caseInput, readPng, rgbOf, peak } from './helpers.js';
 
 const SQ = Math.SQRT1_2;
 
+test('exposure: every subnormal is refused, as by polvis-c and the Python binding; DBL_MIN is accepted', () => {
+  // spec 9.5 and Appendix D: polvis-c refuses a subnormal --exposure (0x1p-1074 included); the binding
+  // took them. DBL_MIN = 2^-1022 is the smallest exposure.
+  const a = new Float64Array([1, 0.5, 0, 0]);
+  for (const k of [5e-324, 2 ** -1074, 2 ** -1023, 2.2250738585072009e-308, 1e-310]) {
+    assert.throws(() => polvis.visualise(a, { width: 1, height: 1, exposure: k }),
+      (e) => e.result === 'POLVIS_ERR_BAD_PARAM' && /subnormal/.test(e.message), `exposure ${k}`);
+    assert.throws(() => polvis.reduce(a, { width: 1, height: 1 }).polariser({ exposure: k }),
+      (e) => e.result === 'POLVIS_ERR_BAD_PARAM' && /subnormal/.test(e.message), `polariser exposure ${k}`);
+  }
+  for (const k of [2 ** -1022, 2.2250738585072014e-308, 1e-300])
+    assert.equal(polvis.visualise(a, { width: 1, height: 1, exposure: k }).length, 4);
+  const r = spawnSync(ADAPTER, ['--exposure', '5e-324', 'in.exr', '-o', 'out.png'], { encoding: 'utf8' });
+  assert.equal(r.status, 1);
+  assert.match(r.stderr, /subnormal/);
+});
+
 test('versions', () => {
   assert.match(polvis.libraryVersion, /^\d+\.\d+\.\d+$/);
   assert.equal(polvis.specVersion, '1.1'); // spec section 14
