@@ -279,8 +279,7 @@ static void pool_submit(png_job *j)
 /* Waits for a job; runs it here when no worker has taken it yet. */
 static void pool_wait(png_job *j)
 {
-    if (j->state == 2)
-        return;
+    /* j->state is written by the workers under pool.mu: read it under the mutex too (make tsan) */
     pthread_mutex_lock(&pool.mu);
     if (j->state == 0) {
         png_job **pp = &pool.head, *prev = NULL;
