@@ -31,16 +31,23 @@ MOREFLAGS ?=
 BUILD := build
 
 # ---- Version: read once from the public header ------------------------------------------------------
-VERSION_MAJOR := $(shell sed -n 's/^\#define POLVIS_VERSION_MAJOR \([0-9]*\).*/\1/p' libpolvis/polvis.h)
-VERSION_MINOR := $(shell sed -n 's/^\#define POLVIS_VERSION_MINOR \([0-9]*\).*/\1/p' libpolvis/polvis.h)
-VERSION_PATCH := $(shell sed -n 's/^\#define POLVIS_VERSION_PATCH \([0-9]*\).*/\1/p' libpolvis/polvis.h)
+VERSION_MAJOR := $(shell sed -n 's/^\#define POLVIS_VERSION_MAJOR \([0-9]*\).*/\1/p' include/polvis.h)
+VERSION_MINOR := $(shell sed -n 's/^\#define POLVIS_VERSION_MINOR \([0-9]*\).*/\1/p' include/polvis.h)
+VERSION_PATCH := $(shell sed -n 's/^\#define POLVIS_VERSION_PATCH \([0-9]*\).*/\1/p' include/polvis.h)
 VERSION := $(VERSION_MAJOR).$(VERSION_MINOR).$(VERSION_PATCH)
 
 # ---- Mandatory flags (kept apart from the user's CFLAGS) --------------------------------------------
+# The one public header is include/polvis.h; libpolvis/ holds the library's sources and its internal
+# headers. The library compiles with -Iinclude (its own headers come from its own folder); the tools
+# (cli/, tools/common/, conformance/gen/, bench/, bindings/js, tests/fuzz, tests/cli) get -Iinclude
+# only, so no internal header is within their reach (tests/make/check_build.py checks both). Only the
+# unit tests and the library's own benchmark add -Ilibpolvis (LIB_INTERNAL_INC), for the test hooks.
 WARN_FLAGS := -Wall -Wextra -Werror
+PUBLIC_INC := -Iinclude
+LIB_INTERNAL_INC := -Ilibpolvis
 CORE_FLAGS := -std=c99 -pedantic $(WARN_FLAGS) -ffp-contract=off -fno-fast-math -fvisibility=hidden \
-              -DPOLVIS_BUILD
-TOOL_FLAGS := -std=c99 $(WARN_FLAGS) -ffp-contract=off -D_POSIX_C_SOURCE=200809L -Ilibpolvis
+              -DPOLVIS_BUILD $(PUBLIC_INC)
+TOOL_FLAGS := -std=c99 $(WARN_FLAGS) -ffp-contract=off -D_POSIX_C_SOURCE=200809L $(PUBLIC_INC)
 
 # ---- Third-party libraries (via pkg-config; OpenEXRCore only, headers as -isystem) ------------------
 # OpenEXRCore: the system's when it is >= 3.3, else 3.3 built from its pinned source distribution, see

@@ -1,7 +1,8 @@
 # libpolvis: the core (C99 + libm only). Outputs:
 #   build/libpolvis.a, build/libpolvis.so.$(VERSION) (+ .so.$(VERSION_MAJOR), .so), build/polvis.pc
 LIB_SRCS   := $(wildcard libpolvis/*.c)
-LIB_HDRS   := $(wildcard libpolvis/*.h)
+LIB_PUBLIC_HDR := include/polvis.h
+LIB_HDRS   := $(wildcard libpolvis/*.h) $(LIB_PUBLIC_HDR)
 LIB_STATIC_OBJS := $(patsubst libpolvis/%.c,$(BUILD)/static/%.o,$(LIB_SRCS))
 LIB_SHARED_OBJS := $(patsubst libpolvis/%.c,$(BUILD)/shared/%.o,$(LIB_SRCS))
 LIB_A      := $(BUILD)/libpolvis.a
@@ -37,7 +38,7 @@ $(LIB_SO): $(LIB_SHARED_OBJS)
 
 # Regenerated on every run (written only when it changes), so `make install PREFIX=...` after a build
 # with another PREFIX installs the right paths.
-$(LIB_PC): libpolvis/polvis.pc.in libpolvis/polvis.h FORCE
+$(LIB_PC): libpolvis/polvis.pc.in $(LIB_PUBLIC_HDR) FORCE
 	@mkdir -p $(@D)
 	@sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@LIBDIR@|$(LIBDIR)|' -e 's|@INCLUDEDIR@|$(INCLUDEDIR)|' \
 	    -e 's|@VERSION@|$(VERSION)|' $< > $@.tmp
@@ -55,7 +56,7 @@ install: all ## install library, header, polvis.pc, polvis-c and its man page un
 	install -m 755 $(LIB_SO) $(DESTDIR)$(LIBDIR)/
 	ln -sf libpolvis.so.$(VERSION) $(DESTDIR)$(LIBDIR)/$(LIB_SONAME)
 	ln -sf $(LIB_SONAME) $(DESTDIR)$(LIBDIR)/libpolvis.so
-	install -m 644 libpolvis/polvis.h $(DESTDIR)$(INCLUDEDIR)/
+	install -m 644 $(LIB_PUBLIC_HDR) $(DESTDIR)$(INCLUDEDIR)/
 	install -m 644 $(LIB_PC) $(DESTDIR)$(PKGCONFIGDIR)/
 
 uninstall: ## remove what `make install` installed
@@ -73,8 +74,10 @@ strict: ## compile libpolvis with -Wconversion -Wshadow ... as errors (syntax ch
 
 # Throughput of the batch calls (timings only; never part of `check`).
 LIB_BENCH := $(BUILD)/polvis_bench
+# It is the library's own benchmark (it forces each kernel form through the internal hook of
+# polvis_simd.h), so, like the unit tests, it also gets the library's internal headers.
 $(LIB_BENCH): libpolvis/bench/polvis_bench.c $(BUILD)/polvis_bench.d $(LIB_A)
-	$(CC) $(TOOL_FLAGS) $(DEP_FLAGS) $(CFLAGS) $(MOREFLAGS) $< -o $@ $(LDFLAGS) $(LIB_A) -lm
+	$(CC) $(TOOL_FLAGS) $(LIB_INTERNAL_INC) $(DEP_FLAGS) $(CFLAGS) $(MOREFLAGS) $< -o $@ $(LDFLAGS) $(LIB_A) -lm
 .PHONY: bench-lib
 bench: bench-lib
 bench-lib: $(LIB_BENCH) ## time polvis_reduce/shade/render on a 1024x1024 RGB image

@@ -12,7 +12,7 @@ UNIT_BINS := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRCS))
 UNIT_DEFS := -DPOLVIS_SPEC_DIR=\"$(CURDIR)/spec\"
 CXX_TEST_SRC := tests/cxx/header_cxx.cpp
 CXX_TEST_BIN := $(BUILD)/tests/header_cxx
-CXX_TEST_FLAGS := -std=c++11 -Wall -Wextra -Werror -pedantic -Ilibpolvis
+CXX_TEST_FLAGS := -std=c++11 -Wall -Wextra -Werror -pedantic $(PUBLIC_INC)
 
 .PHONY: unit-tests check-unit check-cxx
 
@@ -21,7 +21,7 @@ unit-tests: $(UNIT_BINS) ## build the cmocka unit-test binaries (build/tests/tes
 # Headers: the binary's .d file (DEP_FLAGS in the top Makefile).
 $(UNIT_BINS): $(BUILD)/tests/%: tests/unit/%.c $(BUILD)/tests/%.d $(LIB_A) $(DEPS_STAMP)
 	@mkdir -p $(@D)
-	$(CC) $(TOOL_FLAGS) $(CMOCKA_CFLAGS) $(UNIT_DEFS) $(DEP_FLAGS) $(CFLAGS) $(MOREFLAGS) $< -o $@ \
+	$(CC) $(TOOL_FLAGS) $(LIB_INTERNAL_INC) $(CMOCKA_CFLAGS) $(UNIT_DEFS) $(DEP_FLAGS) $(CFLAGS) $(MOREFLAGS) $< -o $@ \
 	  $(LDFLAGS) $(LIB_A) $(CMOCKA_LIBS) -lm
 
 # Runs every binary (all of them, even after a failure), shows cmocka's own output, and adds up the

@@ -77,7 +77,7 @@ WASM_LIB_OBJS := $(patsubst libpolvis/%.c,$(WASM_DIR)/lib/%.o,$(LIB_SRCS))
 # polvis-c's reader: cli_exr.c (opening, checks), cli_exr_stream.c (decoding), tool_msg.c (tool_set_err)
 WASM_READER_SRCS := cli/cli_exr.c cli/cli_exr_stream.c tools/common/tool_msg.c
 WASM_READER_HDRS := cli/cli_exr.h cli/cli_exr_private.h cli/cli_stream.h tools/common/tool_msg.h \
-                    tools/common/tool_status.h libpolvis/polvis.h
+                    tools/common/tool_status.h $(LIB_PUBLIC_HDR)
 WASM_GLUE_OBJS := $(patsubst %.c,$(WASM_DIR)/reader/%.o,$(notdir $(WASM_READER_SRCS))) $(WASM_DIR)/glue/polvis_wasm.o
 
 $(WASM_DIR)/lib/%.o: libpolvis/%.c $(LIB_HDRS) | $(WASM_DEPS_STAMP)

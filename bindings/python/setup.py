@@ -38,8 +38,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 # ---- Where the C sources are: the ONE place to change when they move ----------------------------
 # Folders relative to the repository root. Every *.c in them is compiled, each is on the include path,
-# and their *.c / *.h are copied into the sdist. (E.g. after polvis.h moves: ("libpolvis", "include").)
-C_DIRS = ("libpolvis",)
+# and their *.c / *.h are copied into the sdist: the library's sources and internal headers, and the
+# public header include/polvis.h.
+C_DIRS = ("libpolvis", "include")
 REPO_ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))   # bindings/python -> the checkout
 SDIST_ROOT = os.path.join(HERE, "csrc")                       # where the sdist carries them
 PUBLIC_HEADER = "polvis.h"                                     # looked up in C_DIRS (version, soname)

@@ -42,7 +42,7 @@ import tempfile
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SPEC_FILE = os.path.join(REPO, "spec", "polvis-spec.md")
-HEADER_FILE = os.path.join(REPO, "libpolvis", "polvis.h")
+HEADER_FILE = os.path.join(REPO, "include", "polvis.h")
 
 
 def spec_version():
@@ -1545,11 +1545,11 @@ def cmd_check(a):
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
     # The corpus is normative (spec section 13.3): it may only change together with the spec, which names
-    # its version in its title, in libpolvis/polvis.h, and records the digest of the whole corpus.
+    # its version in its title, in include/polvis.h, and records the digest of the whole corpus.
     extra = 0
     m = re.search(r'#define POLVIS_SPEC_VERSION_STRING "([^"]*)"', open(HEADER_FILE).read())
     if not m or m.group(1) != SPEC_VERSION:
-        bad.append("libpolvis/polvis.h implements spec %r, spec/polvis-spec.md is version %s"
+        bad.append("include/polvis.h implements spec %r, spec/polvis-spec.md is version %s"
                    % (m.group(1) if m else None, SPEC_VERSION))
         extra += 1
     recorded = DIGEST_RE.findall(open(SPEC_FILE, encoding="utf-8").read())

@@ -1900,13 +1900,13 @@ def check_example_output(out):
 
 @test("readme-c-example-build-tree")
 def t_readme_c_build(c):
-    """The README's C program compiles against the build tree (-Ilibpolvis -Lbuild, rpath) and prints the
+    """The README's C program compiles against the build tree (-Iinclude -Lbuild, rpath) and prints the
     spec's worked-example codes."""
     d, src = readme_c_example(c)
     cc, extra = example_flags()
     exe = os.path.join(d, "app")
     rc, _, err = c.run([cc] + extra + ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", src,
-                        "-I" + os.path.join(ROOT, "libpolvis"), "-L" + c.build, "-lpolvis",
+                        "-I" + os.path.join(ROOT, "include"), "-L" + c.build, "-lpolvis",
                         "-Wl,-rpath," + c.build, "-o", exe])
     check(rc == 0, "compiling the README's C example failed:\n" + err[:1500])
     rc, out, err = c.run([exe])

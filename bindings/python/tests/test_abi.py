@@ -13,7 +13,7 @@ from conftest import REPO, library_file
 import polvis
 from polvis import _lib
 
-HEADER = REPO / "libpolvis" / "polvis.h"
+HEADER = REPO / "include" / "polvis.h"
 
 
 def _header_text() -> str:
