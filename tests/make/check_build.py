@@ -9,7 +9,9 @@ first (`make check-build` builds it).
 Where the expected values come from (never from make's own dependency output): the list of
 fragments is compared with the *.mk files of the tree (git-tracked, or found on disk without .git), and the objects a header must rebuild are
 the sources that include it, directly or through another header, found by reading their
-`#include "..."` lines here.
+`#include "..."` lines here. The public-header tests read every tool source's #include lines (a tool
+is any C source outside libpolvis/ and tests/unit/) and the -I/-isystem/-iquote folders of the compile
+lines of `make -n -B` (the programs, the unit and CLI test binaries, the fuzz replay drivers).
 
 Usage: check_build.py --make MAKE --build DIR --fragments 'a.mk b.mk' [--summary FILE] [-k PATTERN]
 Prints one line per test (PASS/FAIL name: reason) and ends with "build: N passed, N failed".
@@ -189,6 +191,128 @@ def header_test(header):
     return t
 
 
+# ---- The public header: the tools reach libpolvis through include/polvis.h only -------------------
+# The library's own code (libpolvis/: sources, internal headers, its benchmark and generators) and its
+# unit tests (tests/unit/) may use the internal headers; every other C source of the tree is a tool
+# (cli/, tools/common/, conformance/gen/, bench/, bindings/, tests/cli/, tests/fuzz/, tests/cxx/, ...).
+PUBLIC_HEADER = "include/polvis.h"
+LIB_DIR = "libpolvis"
+INTERNAL_USERS = ("libpolvis/", "tests/unit/")
+ANY_INCLUDE_RE = re.compile(r'^\s*#\s*include\s*["<]([^">]+)[">]', re.M)
+INC_OPTS = ("-I", "-isystem", "-iquote", "-idirafter")
+
+
+def tool_sources():
+    return [f for f in source_files() if not f.startswith(INTERNAL_USERS)]
+
+
+def test_tools_include_public_only(a):
+    """No tool source includes a file of libpolvis/ (by a path, or by the name of an internal header,
+    which only -Ilibpolvis would find); the public header is include/polvis.h."""
+    if not os.path.isfile(os.path.join(ROOT, PUBLIC_HEADER)):
+        raise Fail("%s is missing" % PUBLIC_HEADER)
+    internal = {os.path.basename(f) for f in source_files() if f.startswith(LIB_DIR + "/")}
+    bad, public = [], 0
+    tools = tool_sources()
+    for f in tools:
+        with open(os.path.join(ROOT, f), encoding="utf-8", errors="replace") as fh:
+            names = ANY_INCLUDE_RE.findall(fh.read())
+        for n in names:
+            here = os.path.normpath(os.path.join(os.path.dirname(f), n))
+            if here.split(os.sep)[0] == LIB_DIR or os.path.normpath(n).split(os.sep)[0] == LIB_DIR:
+                bad.append("%s includes %s (a file of %s/)" % (f, n, LIB_DIR))
+            elif os.path.basename(n) in internal and not os.path.exists(os.path.join(ROOT, here)):
+                bad.append("%s includes %s (an internal header of %s/)" % (f, n, LIB_DIR))
+            elif os.path.basename(n) == os.path.basename(PUBLIC_HEADER):
+                public += 1
+    if bad:
+        raise Fail("; ".join(bad) + "; use the public API of %s (or move shared tool code to tools/common/)"
+                   % PUBLIC_HEADER)
+    if not public:
+        raise Fail("no tool source includes polvis.h (test set-up is wrong)")
+    return "%d tool sources, %d include polvis.h, none a file of %s/" % (len(tools), public, LIB_DIR)
+
+
+def search_dirs(words):
+    """The folders of -I DIR / -IDIR / -isystem DIR / -iquote DIR / -idirafter DIR in a word list."""
+    out = []
+    for i, w in enumerate(words):
+        for o in INC_OPTS:
+            if w == o and i + 1 < len(words):
+                out.append(words[i + 1])
+            elif w.startswith(o) and len(w) > len(o):
+                out.append(w[len(o):])
+    return [os.path.normpath(d) for d in out]
+
+
+def is_lib_dir(d):
+    """Whether a search folder (relative to ROOT, or absolute) is libpolvis/ or inside it."""
+    rel = os.path.relpath(os.path.realpath(os.path.join(ROOT, d)), os.path.realpath(ROOT))
+    return rel == LIB_DIR or rel.startswith(LIB_DIR + os.sep)
+
+
+def make_vars(a, names):
+    """The values of make variables, by a dry run of a rule that echoes them."""
+    rule = "polvis-check-print-vars:" + "".join("\n\t@echo '%s=$(%s)'" % (n, n) for n in names)
+    rc, out = run_make(a.make, a.build, "--eval=" + rule, "polvis-check-print-vars")
+    if rc != 0:
+        raise Fail("printing %s failed: %s" % (" ".join(names), out.strip()[-300:]))
+    vals = {}
+    for line in out.splitlines():
+        m = re.match(r"^echo '([A-Z_]+)=(.*)'$", line.strip())
+        if m:
+            vals[m.group(1)] = m.group(2)
+    missing = [n for n in names if n not in vals]
+    if missing:
+        raise Fail("make did not print %s" % " ".join(missing))
+    return vals
+
+
+def test_tools_flags_public_only(a):
+    """The tools' flags (TOOL_FLAGS, and every compile line of a tool source in `make -n -B` of the
+    programs, the CLI test binaries and the fuzz replay drivers) have include/ and not libpolvis/ on the
+    search path; the library's lines have include/ too. Only the unit tests and the library's own
+    benchmark may add -Ilibpolvis."""
+    v = make_vars(a, ["TOOL_FLAGS", "CORE_FLAGS", "WASM_TOOL_FLAGS", "CLI_TEST_BINS", "LIB_BENCH"])
+    bad = []
+    for n in ("TOOL_FLAGS", "WASM_TOOL_FLAGS"):
+        dirs = search_dirs(v[n].split())
+        if any(is_lib_dir(d) for d in dirs):
+            bad.append("%s has %s/ on the search path: %s" % (n, LIB_DIR, v[n]))
+        if "include" not in dirs:
+            bad.append("%s lacks -Iinclude: %s" % (n, v[n]))
+    if "include" not in search_dirs(v["CORE_FLAGS"].split()):
+        bad.append("CORE_FLAGS lacks -Iinclude: %s" % v["CORE_FLAGS"])
+    rc, out = run_make(a.make, a.build, "-B", "all", "unit-tests", "fuzz-replay", v["LIB_BENCH"],
+                       *v["CLI_TEST_BINS"].split())
+    if rc != 0:
+        raise Fail("make -n -B all ... failed: %s" % out.strip()[-300:])
+    tools = set(tool_sources())
+    n_tool = n_lib = 0
+    for line in out.replace("\\\n", " ").splitlines():   # a recipe line may go on after a backslash
+        words = line.split()
+        srcs = [w for w in words if w.endswith((".c", ".cpp")) and os.path.isfile(os.path.join(ROOT, w))]
+        if not srcs or "-o" not in words:
+            continue
+        dirs = search_dirs(words)
+        if any(s in tools for s in srcs):
+            n_tool += 1
+            if any(is_lib_dir(d) for d in dirs):
+                bad.append("%s is compiled with %s/ on the search path" % (" ".join(srcs), LIB_DIR))
+            if "include" not in dirs:
+                bad.append("%s is compiled without -Iinclude" % " ".join(srcs))
+        elif all(s.startswith(LIB_DIR + "/") for s in srcs):
+            n_lib += 1
+            if "include" not in dirs:
+                bad.append("%s is compiled without -Iinclude" % " ".join(srcs))
+    if bad:
+        raise Fail("; ".join(bad[:6]) + ("; and %d more" % (len(bad) - 6) if len(bad) > 6 else ""))
+    if not n_tool or not n_lib:
+        raise Fail("found %d tool and %d library compile lines (test set-up is wrong)" % (n_tool, n_lib))
+    return "%d tool compile lines with -Iinclude and no %s/, %d library lines with -Iinclude" % (
+        n_tool, LIB_DIR, n_lib)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--make", default="make")
@@ -199,7 +323,9 @@ def main():
     a = ap.parse_args()
     tests = [("fragments-listed", test_fragments_listed),
              ("missing-fragment-is-error", test_missing_fragment_is_error),
-             ("deps-up-to-date", test_up_to_date)]
+             ("deps-up-to-date", test_up_to_date),
+             ("tools-include-public-only", test_tools_include_public_only),
+             ("tools-flags-public-only", test_tools_flags_public_only)]
     headers = sorted(f for f in source_files() if f.endswith(".h") and not f.startswith("tests/"))
     tests += [("deps-" + h.replace("/", "-"), header_test(h)) for h in headers]
     if a.pattern:
