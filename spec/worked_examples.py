@@ -2,7 +2,8 @@
 """Worked examples of the polvis specification 1.1 (spec/polvis-spec.md, section 15; the 1.1 additions of
 sections 16-18 are written to spec/worked-ext.tsv and Tables 15.8-15.11).
 
-An independent transcription of the specification text in plain Python 3 (standard library only).
+An independent transcription of the specification text in plain Python 3 (standard library only; the
+files are written through tools/common/tool_output.py, the scripts' atomic writer, which computes nothing).
 It was written from spec/polvis-spec.md, not from any implementation, and it is deliberately short.
 
     python3 spec/worked_examples.py            write spec/worked-examples.tsv and spec/worked-channels.tsv,
@@ -21,6 +22,10 @@ import re
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+# The files are written by the repository's one atomic-output writer for Python scripts (standard
+# library only; it puts finished text under its name and computes nothing).
+sys.path.insert(0, os.path.join(HERE, "..", "tools", "common"))
+import tool_output  # noqa: E402
 PIXELS_TSV = os.path.join(HERE, "worked-examples.tsv")
 CHANNELS_TSV = os.path.join(HERE, "worked-channels.tsv")
 SPEC_MD = os.path.join(HERE, "polvis-spec.md")
@@ -1179,10 +1184,7 @@ def main(argv):
             else:
                 print("%s: no block for the %s to update" % (SPEC_MD, what), file=sys.stderr)
                 return 1
-        tmp = SPEC_MD + ".tmp"
-        with open(tmp, "w") as fh:
-            fh.write(spec)
-        os.replace(tmp, SPEC_MD)
+        tool_output.write_atomic(SPEC_MD, spec)
         return 0 if ok else 1
     if "--markdown" in argv:
         sys.stdout.write(md)
@@ -1190,10 +1192,7 @@ def main(argv):
         sys.stdout.write(gmd)
         return 0 if ok else 1
     for path, text in files:
-        tmp = path + ".tmp"
-        with open(tmp, "w") as fh:
-            fh.write(text)
-        os.replace(tmp, path)
+        tool_output.write_atomic(path, text)
     sys.stdout.write(md)
     sys.stdout.write(emd)
     return 0 if ok else 1

@@ -125,7 +125,11 @@ def compile_library(out_dir: str, verbose: bool = True) -> str:
             inputs.append(obj)
         else:
             inputs.append(src)
-    cmds.append(compiler() + OPT_FLAGS + user + CORE_FLAGS + incs + link + ldflags + ["-o", out + ".tmp"] +
+    # Linked straight to its name, with no temporary file and rename of our own: the linker unlinks an
+    # existing file before it writes (a process that has the old library mapped keeps its copy) and
+    # deletes its output when the link fails (checked with GNU ld: a failed link leaves no file under
+    # the name, and pip stops with the error), so no partial library is ever left under the name.
+    cmds.append(compiler() + OPT_FLAGS + user + CORE_FLAGS + incs + link + ldflags + ["-o", out] +
                 inputs + ["-lm"])
     try:
         for cmd in cmds:
@@ -140,7 +144,6 @@ def compile_library(out_dir: str, verbose: bool = True) -> str:
     for obj in inputs:
         if obj.endswith(".o"):
             os.remove(obj)  # not shipped with the package
-    os.replace(out + ".tmp", out)
     return out
 
 

@@ -38,13 +38,16 @@ import os
 import re
 import struct
 import sys
-import tempfile
 import zlib
 
 np = None  # numpy, imported in main() (after a --cache hit there is no need for it)
 
 VERSION = "1.1"
 HERE = os.path.dirname(os.path.abspath(__file__))
+# The repository's one atomic-output writer for Python scripts (standard library only; it computes
+# nothing and never imports polvis, so this implementation stays independent).
+sys.path.insert(0, os.path.join(HERE, "..", "..", "tools", "common"))
+import tool_output  # noqa: E402
 YBAR_CSV = os.path.join(HERE, "..", "..", "spec", "cie1931-ybar-1nm.csv")
 XZBAR_CSV = os.path.join(HERE, "..", "..", "spec", "cie1931-xbar-zbar-1nm.csv")
 # spec 13.4: the output tokens of 1.1 cases
@@ -762,18 +765,8 @@ def png_bytes(rgb, text):
 
 
 def write_atomic(path, data):
-    d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(prefix=".independent-", suffix=".png", dir=d)
-    try:
-        with os.fdopen(fd, "wb") as f:
-            f.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    # Not fsynced: the runner reads the file at once, and a crash loses only a test output.
+    tool_output.write_atomic(path, data, sync=False)
 
 
 def main(argv):
@@ -1007,15 +1000,10 @@ def store_cache(cache, key, pngs):
         os.makedirs(cache, exist_ok=True)
         if os.path.isdir(os.path.join(cache, key)):
             return
-        tmp = tempfile.mkdtemp(prefix=".tmp-", dir=cache)
-        for (m, o), data in pngs.items():
-            with open(os.path.join(tmp, "%s-%s.png" % (m, o)), "wb") as f:
-                f.write(data)
-        try:
-            os.rename(tmp, os.path.join(cache, key))
-        except OSError:
-            import shutil
-            shutil.rmtree(tmp, ignore_errors=True)
+        with tool_output.atomic_dir(os.path.join(cache, key)) as tmp:
+            for (m, o), data in pngs.items():
+                with open(os.path.join(tmp, "%s-%s.png" % (m, o)), "wb") as f:
+                    f.write(data)
     except OSError:
         pass
 

@@ -469,6 +469,56 @@ def t_exrwrite_unit(c):
     check(rc == 0, "test_exrwrite failed:\n" + "\n".join(l for l in out.decode().splitlines() if l.startswith("FAIL")))
 
 
+@test("tool-output-py")
+def t_tool_output_py(c):
+    """tools/common/tool_output.py, the atomic writer of spec/worked_examples.py and independent.py: the
+    bytes under the name with a plain open()'s mode, nothing left behind on failure, the folder form all
+    or nothing (a second folder under a taken name is refused and removed)."""
+    sys.path.insert(0, os.path.join(ROOT, "tools", "common"))
+    try:
+        import tool_output
+    finally:
+        sys.path.pop(0)
+    d = c.newdir("tool-output-py")
+    path = os.path.join(d, "a.txt")
+    for data, want in ((b"\x00\x01 bytes", b"\x00\x01 bytes"), ("t\u00e9xt\n", "t\u00e9xt\n".encode("utf-8"))):
+        tool_output.write_atomic(path, data)
+        check(open(path, "rb").read() == want, "write_atomic wrote %r, want %r" % (open(path, "rb").read(), want))
+    mask = os.umask(0o022)
+    try:
+        tool_output.write_atomic(path, b"m", sync=False)
+    finally:
+        os.umask(mask)
+    check(stat.S_IMODE(os.stat(path).st_mode) == 0o644, "mode %o, want 644" % stat.S_IMODE(os.stat(path).st_mode))
+    os.mkdir(os.path.join(d, "taken"))
+    open(os.path.join(d, "taken", "x"), "w").close()
+    for bad in (os.path.join(d, "taken"), os.path.join(d, "no", "such", "dir", "f")):
+        try:
+            tool_output.write_atomic(bad, b"x")
+            raise Fail("write_atomic(%s) did not fail" % bad)
+        except OSError:
+            pass
+    check(open(path, "rb").read() == b"m", "a failed write changed another file")
+    final = os.path.join(d, "cache")
+    with tool_output.atomic_dir(final) as tmp:
+        check(not os.path.exists(final), "the folder is visible before the block ends")
+        open(os.path.join(tmp, "1.png"), "wb").close()
+    check(os.listdir(final) == ["1.png"], "atomic_dir made %s" % os.listdir(final))
+    try:
+        with tool_output.atomic_dir(final) as tmp:
+            open(os.path.join(tmp, "2.png"), "wb").close()
+        raise Fail("atomic_dir replaced an existing folder")
+    except OSError:
+        pass
+    try:
+        with tool_output.atomic_dir(os.path.join(d, "cache2")):
+            raise KeyError("stop")
+    except KeyError:
+        pass
+    left = sorted(set(os.listdir(d)) - {"a.txt", "taken", "cache"})
+    check(not left and os.listdir(final) == ["1.png"], "left behind: %s, cache holds %s" % (left, os.listdir(final)))
+
+
 def run_c_unit(c, name):
     rc, out, err = c.run([os.path.join(c.build, "tests-cli", name)])
     fails = [l for l in out.decode(errors="replace").splitlines() if l.startswith("FAIL")]

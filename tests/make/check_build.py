@@ -313,6 +313,85 @@ def test_tools_flags_public_only(a):
         n_tool, LIB_DIR, n_lib)
 
 
+# ---- One atomic-output writer: the files outside the tests that rename a file into place ------------
+# C: tools/common/tool_output.c, for every tool. Python: the installed package's writer (it cannot
+# import anything of the checkout) and the writer of the repository's scripts (which must not import
+# polvis: spec/worked_examples.py and conformance/adapters/independent.py are independent). JavaScript:
+# the conformance adapter of the JavaScript package (Node; it cannot call either). Shell and make
+# recipes (`mv x.tmp x`) are not counted.
+RENAMERS = {
+    "tools/common/tool_output.c": "C",
+    "bindings/python/polvis/png.py": "Python (the polvis package)",
+    "tools/common/tool_output.py": "Python (the repository's scripts)",
+    "conformance/adapters/polvis-js": "JavaScript (Node)",
+}
+RENAME_RE = {
+    "c": re.compile(r"\b(rename|renameat2?)\s*\("),
+    # os.*, shutil.move, pathlib's .rename( (str has none) and .replace( on a line that names a Path
+    "py": re.compile(r"\b(os\.(rename|renames|replace)|shutil\.move)\s*\(|\.rename\(|\bPath\b.*\.replace\("),
+    "js": re.compile(r"\b(renameSync|rename)\s*\("),
+}
+C_COMMENT_RE = re.compile(r"/\*.*?\*/|//[^\n]*|\"(?:\\.|[^\"\\\n])*\"", re.S)
+PY_COMMENT_RE = re.compile(r"#[^\n]*|\"\"\".*?\"\"\"|\'\'\'.*?\'\'\'", re.S)
+
+
+def script_language(path, text):
+    ext = os.path.splitext(path)[1]
+    if ext in (".c", ".h", ".cpp"):
+        return "c"
+    if ext == ".py":
+        return "py"
+    if ext in (".js", ".mjs", ".cjs"):
+        return "js"
+    first = text.split("\n", 1)[0]
+    if first.startswith("#!"):
+        if "python" in first:
+            return "py"
+        if "node" in first:
+            return "js"
+    return None
+
+
+def test_one_writer_per_language(a):
+    """The files outside the tests that call rename() (C), os.replace/os.rename/shutil.move (Python) or
+    fs.rename(Sync) (JavaScript) are exactly RENAMERS: one C file, one per Python distribution, one
+    JavaScript adapter. Any other output goes through one of them."""
+    try:
+        p = subprocess.run(["git", "ls-files"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                           universal_newlines=True)
+        files = p.stdout.split() if p.returncode == 0 and os.path.exists(os.path.join(ROOT, ".git")) else None
+    except OSError:
+        files = None
+    if files is None:
+        files = tree_files("")  # every file (the language is told by the suffix or the #! line)
+    found = {}
+    for f in files:
+        parts = f.split("/")
+        if "tests" in parts or "test" in parts or not os.path.isfile(os.path.join(ROOT, f)):
+            continue
+        try:
+            with open(os.path.join(ROOT, f), encoding="utf-8") as fh:
+                text = fh.read()
+        except (UnicodeDecodeError, OSError):
+            continue
+        lang = script_language(f, text)
+        if lang is None:
+            continue
+        code = (C_COMMENT_RE if lang in ("c", "js") else PY_COMMENT_RE).sub(" ", text)
+        m = RENAME_RE[lang].search(code)
+        if m:
+            found[f] = m.group(0).strip()
+    extra = sorted(set(found) - set(RENAMERS))
+    gone = sorted(set(RENAMERS) - set(found))
+    if extra:
+        raise Fail("rename into place outside the writers: %s; write through %s"
+                   % (", ".join("%s (%s)" % (f, found[f]) for f in extra),
+                      " or ".join(sorted(RENAMERS))))
+    if gone:
+        raise Fail("no rename found in %s (moved? update RENAMERS in this script)" % ", ".join(gone))
+    return "; ".join("%s: %s" % (RENAMERS[f], f) for f in sorted(RENAMERS, key=list(RENAMERS).index))
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--make", default="make")
@@ -325,7 +404,8 @@ def main():
              ("missing-fragment-is-error", test_missing_fragment_is_error),
              ("deps-up-to-date", test_up_to_date),
              ("tools-include-public-only", test_tools_include_public_only),
-             ("tools-flags-public-only", test_tools_flags_public_only)]
+             ("tools-flags-public-only", test_tools_flags_public_only),
+             ("one-writer-per-language", test_one_writer_per_language)]
     headers = sorted(f for f in source_files() if f.endswith(".h") and not f.startswith("tests/"))
     tests += [("deps-" + h.replace("/", "-"), header_test(h)) for h in headers]
     if a.pattern:

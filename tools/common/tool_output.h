@@ -8,7 +8,8 @@
  *
  * Functions that can fail return 0 or a tool status (TOOL_EXIT_OUTPUT, TOOL_EXIT_INTERNAL for out of
  * memory) and write a one-line cause WITHOUT the file name into err: the caller names the file
- * (tool_error). This file holds the only rename() of the tools.
+ * (tool_error). This file holds the only rename() of the tools. (The repository's Python scripts
+ * have their twin, tool_output.py; tests/make/check_build.py lists every file allowed to rename.)
  */
 #ifndef TOOL_OUTPUT_H
 #define TOOL_OUTPUT_H

@@ -3,6 +3,8 @@
 # one atomic-output writer (tool_output.c) and the OpenEXR writer (tool_exrwrite.c and its checks
 # tool_exrcheck.c, OpenEXRCore).
 # Not installed; not part of libpolvis. Included before cli/cli.mk and conformance/gen/exrgen.mk.
+# tool_output.py is the same writer for the repository's Python scripts (spec/worked_examples.py,
+# conformance/adapters/independent.py); it is imported from here, not built.
 TOOLS_COMMON_SRCS := tools/common/tool_msg.c tools/common/tool_output.c tools/common/tool_exrwrite.c \
                      tools/common/tool_exrcheck.c
 TOOLS_COMMON_HDRS := tools/common/tool_msg.h tools/common/tool_output.h tools/common/tool_exrwrite.h \

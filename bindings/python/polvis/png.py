@@ -108,7 +108,8 @@ def encode(rgb: np.ndarray, text: Iterable[Tuple[str, str]] = ()) -> bytes:
 
 def write_file(path: str, data: bytes) -> None:
     """Write bytes to path. '-' is stdout. A regular (or new) file is written to a temporary file in
-    the same folder and renamed into place; other nodes (FIFO, device) are written in place."""
+    the same folder and renamed into place; other nodes (FIFO, device) are written in place.
+    The package's one writer (its only rename): every file the package writes goes through here."""
     if path == "-":
         out: BinaryIO = sys.stdout.buffer
         out.write(data)
