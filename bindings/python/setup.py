@@ -38,8 +38,9 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 
 # ---- Where the C sources are: the ONE place to change when they move ----------------------------
 # Folders relative to the repository root. Every *.c in them is compiled, each is on the include path,
-# and their *.c / *.h are copied into the sdist. (E.g. after polvis.h moves: ("libpolvis", "include").)
-C_DIRS = ("libpolvis",)
+# and their *.c / *.h are copied into the sdist: the library's sources and internal headers, and the
+# public header include/polvis.h.
+C_DIRS = ("libpolvis", "include")
 REPO_ROOT = os.path.normpath(os.path.join(HERE, "..", ".."))   # bindings/python -> the checkout
 SDIST_ROOT = os.path.join(HERE, "csrc")                       # where the sdist carries them
 PUBLIC_HEADER = "polvis.h"                                     # looked up in C_DIRS (version, soname)
@@ -124,7 +125,11 @@ def compile_library(out_dir: str, verbose: bool = True) -> str:
             inputs.append(obj)
         else:
             inputs.append(src)
-    cmds.append(compiler() + OPT_FLAGS + user + CORE_FLAGS + incs + link + ldflags + ["-o", out + ".tmp"] +
+    # Linked straight to its name, with no temporary file and rename of our own: the linker unlinks an
+    # existing file before it writes (a process that has the old library mapped keeps its copy) and
+    # deletes its output when the link fails (checked with GNU ld: a failed link leaves no file under
+    # the name, and pip stops with the error), so no partial library is ever left under the name.
+    cmds.append(compiler() + OPT_FLAGS + user + CORE_FLAGS + incs + link + ldflags + ["-o", out] +
                 inputs + ["-lm"])
     try:
         for cmd in cmds:
@@ -139,7 +144,6 @@ def compile_library(out_dir: str, verbose: bool = True) -> str:
     for obj in inputs:
         if obj.endswith(".o"):
             os.remove(obj)  # not shipped with the package
-    os.replace(out + ".tmp", out)
     return out
 
 
