@@ -22,8 +22,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "tool_output.h"
-
 #define FRAME_MAX_RUNNING 1024
 
 static volatile sig_atomic_t g_stop;
@@ -36,14 +34,6 @@ static void on_frame_signal(int sig)
     for (i = 0; i < FRAME_MAX_RUNNING; i++)
         if (g_children[i] > 0)
             kill(g_children[i], sig);
-}
-
-/* A frame's process: what main() installs (remove the unfinished outputs, then die of the signal). */
-static void on_child_signal(int sig)
-{
-    tool_output_abort_all_signal_safe();
-    signal(sig, SIG_DFL);
-    raise(sig);
 }
 
 int cli_frames_wanted(const cli_opts *o)
@@ -306,15 +296,7 @@ int cli_run_frames(const cli_opts *o)
     if (max_run < 1)
         max_run = 1;
     per = o->threads / max_run ? o->threads / max_run : 1;
-    {
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_frame_signal;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
-        sigaction(SIGHUP, &sa, NULL);
-    }
+    cli_catch_stop_signals(on_frame_signal);
     fflush(stdout);
     fflush(stderr);
     if (tty)
@@ -333,14 +315,8 @@ int cli_run_frames(const cli_opts *o)
                 continue;
             }
             if (pid == 0) {
-                struct sigaction sa;
                 memset(g_children, 0, sizeof g_children);
-                memset(&sa, 0, sizeof sa);
-                sa.sa_handler = on_child_signal;
-                sigemptyset(&sa.sa_mask);
-                sigaction(SIGINT, &sa, NULL);
-                sigaction(SIGTERM, &sa, NULL);
-                sigaction(SIGHUP, &sa, NULL);
+                cli_catch_stop_signals(cli_signal_abort_outputs); /* what main() installs */
                 _exit(run_one(o, &fr[next], per) & 0xff);
             }
             for (i = 0; i < FRAME_MAX_RUNNING && g_children[i] > 0; i++)

@@ -66,11 +66,22 @@ static int finish_stdout(int st)
     return TOOL_EXIT_OUTPUT;
 }
 
-static void on_signal(int sig)
+void cli_signal_abort_outputs(int sig)
 {
     tool_output_abort_all_signal_safe();
     signal(sig, SIG_DFL);
     raise(sig);
+}
+
+void cli_catch_stop_signals(void (*handler)(int))
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = handler;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
 }
 
 int main(int argc, char **argv)
@@ -106,15 +117,7 @@ int main(int argc, char **argv)
     tool_output_setup();
     cli_png_set_threads(o.threads);
     cli_png_set_level(o.png_level);
-    {
-        struct sigaction sa;
-        memset(&sa, 0, sizeof sa);
-        sa.sa_handler = on_signal;
-        sigemptyset(&sa.sa_mask);
-        sigaction(SIGINT, &sa, NULL);
-        sigaction(SIGTERM, &sa, NULL);
-        sigaction(SIGHUP, &sa, NULL);
-    }
+    cli_catch_stop_signals(cli_signal_abort_outputs);
     if (cli_frames_wanted(&o))
         st = cli_run_frames(&o);
     else
