@@ -6,6 +6,7 @@
  *   options.c   the option table: parsing, the --help text, the checks of combinations
  *   source.c    the input: an EXR part or the demo scene, its layout and band producer
  *   render.c    --mode / --all / --demo: the two streaming passes and the hints
+ *   output_set.c  --all / --demo: the keys and the contact sheet files, all-or-none publication
  *   frames.c    several inputs, @LIST, -o patterns: one child process per frame
  *   compose.c   one output PNG: plot rows, optional label strip and legend, contact sheet tile
  *   outputs.c   the table of outputs (modes, compositions, titles, file names), keys and sheet files

@@ -4,29 +4,25 @@
  *   EXR chunk (cli_exr.c) -> polvis_reduce (once per band) -> polvis_shade per output -> PNG rows
  * With --exposure auto a first pass computes only Y (polvis_exposure_add, bands in row order, spec R8).
  * Sink 0 accumulates the statistics (sanity counts, clipped pixels, DOP histogram); sink 1 + i streams
- * plot i (compose.c). After the work come the colour keys and the contact sheet of --all, --stats and
- * the warnings and hints, so that a failure prints exactly one line.
+ * plot i (compose.c). After the work come the colour keys and the contact sheet of --all (output_set.c,
+ * which also publishes the outputs all or none), --stats and the warnings and hints, so that a failure
+ * prints exactly one line.
  */
 #include "cli.h"
 
 #include "cli_fmt.h"
-#include "cli_png.h"
 #include "budget.h"
 #include "cli_stream.h"
 #include "compose.h"
-#include "keys.h"
+#include "output_set.h"
 #include "outputs.h"
 #include "source.h"
 #include "stats.h"
-#include "tool_output.h"
 
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
-#include <unistd.h>
 
 typedef struct cli_render {
     const cli_opts *o;
@@ -38,13 +34,7 @@ typedef struct cli_render {
     int polar_overlay; /* a polarisation plot (not sanity) as an overlay (Clarification 15) */
     int pass; /* 1: exposure, 2: render */
     unsigned threads; /* o->threads, fewer when the memory budget needs it (budget.h) */
-    /* --all / --demo: the keys and the sheet, opened (as temporary files) before anything is written,
-     * and every output renamed into place only when all are written (all or none) */
-    tool_output key_out[CLI_MODE_COUNT + CLI_COMPONENT_COUNT];
-    char *key_path[CLI_MODE_COUNT + CLI_COMPONENT_COUNT];
-    tool_output sheet_out;
-    char *sheet_path;
-    int dir_created; /* the output directory was made by this run: removed again on failure */
+    cli_output_set set; /* --all / --demo: the keys and the sheet, all or none (output_set.c) */
     /* accumulators of sink 0 */
     polvis_exposure_sum esum;
     polvis_sanity_counts counts;
@@ -220,41 +210,7 @@ static int render_sink(void *user, size_t sink, void *p, const cli_band *b, char
     return st;
 }
 
-/* ---- Output files --------------------------------------------------------------------------------- */
-
-/* 1 when `path` is the input (also through links) */
-static int is_input(const cli_opts *o, const char *path)
-{
-    struct stat st;
-    if (!o->input || strcmp(path, "-") == 0)
-        return 0;
-    if (stat(o->input, &st) != 0)
-        return 0;
-    return tool_same_file(path, st.st_dev, st.st_ino);
-}
-
-static int ensure_dir(const char *dir, int *created)
-{
-    struct stat st;
-    *created = 0;
-    if (stat(dir, &st) == 0) {
-        if (!S_ISDIR(st.st_mode)) {
-            tool_error(dir, "not a directory");
-            return TOOL_EXIT_OUTPUT;
-        }
-        return 0;
-    }
-    if (mkdir(dir, 0777) == 0) {
-        *created = 1;
-        return 0;
-    }
-    if (errno != EEXIST) {
-        int e = errno;
-        tool_error(dir, "cannot create the output directory: %s", strerror(e));
-        return TOOL_EXIT_OUTPUT;
-    }
-    return 0;
-}
+/* ---- The plots and their paths ------------------------------------------------------------------------ */
 
 /* A filter image (spec 16): the filter and its polvis:filter text (16.9). */
 static void set_filter(cli_plot *pl, uint32_t mode, uint32_t filter, double angle, uint32_t sweep)
@@ -339,188 +295,13 @@ static int check_not_input(const cli_opts *o, const cli_render *R, const char *d
 {
     size_t i;
     for (i = 0; i < R->n_plots; i++)
-        if (is_input(o, R->plots[i].path)) {
+        if (cli_is_input(o, R->plots[i].path)) {
             tool_error(R->plots[i].path, "refusing to overwrite the input file");
             return TOOL_EXIT_INPUT;
         }
     if (!dir || !o->input)
         return 0;
-    for (i = 0; i <= CLI_MODE_COUNT + CLI_COMPONENT_COUNT; i++) { /* the keys, then the sheet */
-        uint32_t km = i < CLI_MODE_COUNT ? cli_modes[i].mode
-                      : i < CLI_MODE_COUNT + CLI_COMPONENT_COUNT ? cli_component_modes[i - CLI_MODE_COUNT].mode : 0;
-        char *p = km ? cli_output_path(dir, stem, polvis_mode_name(km), "key")
-                     : cli_output_path(dir, stem, "sheet", NULL);
-        int same = p ? is_input(o, p) : 0;
-        if (same) {
-            tool_error(p, "refusing to overwrite the input file");
-            free(p);
-            return TOOL_EXIT_INPUT;
-        }
-        free(p);
-    }
-    return 0;
-}
-
-/* The key files and the sheet of --all: opened before the first output is written, so that a blocked
- * name (a directory, an unwritable folder) stops the run before anything is written. */
-static int open_key_and_sheet_outputs(cli_render *R, const char *dir, const char *stem)
-{
-    char err[512];
-    unsigned m;
-    int st;
-    for (m = 0; m <= CLI_MODE_COUNT + CLI_COMPONENT_COUNT; m++) {
-        int is_sheet = m == CLI_MODE_COUNT + CLI_COMPONENT_COUNT;
-        uint32_t mode = is_sheet ? 0 : m < CLI_MODE_COUNT ? cli_modes[m].mode : cli_component_modes[m - CLI_MODE_COUNT].mode;
-        char *path = is_sheet ? cli_output_path(dir, stem, "sheet", NULL)
-                              : cli_output_path(dir, stem, polvis_mode_name(mode), "key");
-        if (!path) {
-            tool_error(dir, "out of memory");
-            return TOOL_EXIT_INTERNAL;
-        }
-        if (is_sheet)
-            R->sheet_path = path;
-        else
-            R->key_path[m] = path;
-        st = tool_output_open(is_sheet ? &R->sheet_out : &R->key_out[m], path, err, sizeof err);
-        if (st) {
-            tool_error(path, "%s", err);
-            return st;
-        }
-    }
-    return 0;
-}
-
-/* One whole image to an opened output, finished (not yet renamed). */
-static int png_to_output(tool_output *out, const char *path, const uint8_t *rgb, uint32_t w, uint32_t h,
-                         const cli_png_text *text, size_t n)
-{
-    char err[512];
-    cli_png *png = NULL;
-    int st = cli_png_begin(&png, out->fp, w, h, text, n, err, sizeof err);
-    if (!st)
-        st = cli_png_rows(png, rgb, (ptrdiff_t)w * 3, h, err, sizeof err);
-    if (!st)
-        st = cli_png_end(png, err, sizeof err);
-    cli_png_destroy(png);
-    if (!st)
-        st = tool_output_finish(out, err, sizeof err);
-    if (st)
-        tool_error(path, "%s", err);
-    return st;
-}
-
-static int write_keys(cli_render *R, const char *dir)
-{
-    char software[64];
-    cli_png_text text[4];
-    unsigned m;
-    int st;
-
-    snprintf(software, sizeof software, PROG " %s", CLI_VERSION);
-    for (m = 0; m < CLI_MODE_COUNT + CLI_COMPONENT_COUNT; m++) {
-        cli_rgb8 key;
-        uint32_t mode = m < CLI_MODE_COUNT ? cli_modes[m].mode : cli_component_modes[m - CLI_MODE_COUNT].mode;
-        memset(&key, 0, sizeof key);
-        if (cli_legend(mode, POLVIS_OVERLAY_NONE, CLI_LEGEND_GREY, CLI_KEY_HEIGHT, &key) != 0) {
-            tool_error(dir, "out of memory (colour key)");
-            return TOOL_EXIT_INTERNAL;
-        }
-        text[0].key = "polvis:spec";
-        text[0].value = polvis_spec_version_string();
-        text[1].key = "polvis:content";
-        text[1].value = "key";
-        text[2].key = "polvis:mode";
-        text[2].value = polvis_mode_name(mode);
-        text[3].key = "Software";
-        text[3].value = software;
-        st = png_to_output(&R->key_out[m], R->key_path[m], key.pixels, key.width, key.height, text, 4);
-        cli_rgb8_free(&key);
-        if (st)
-            return st;
-    }
-    return 0;
-}
-
-/* All outputs written: rename them into place. Should a rename fail, those already renamed by this
- * run are removed again (all or none; a file they replaced is not restored). */
-static int publish_outputs(cli_render *R)
-{
-    char err[512];
-    size_t i, plots_ok = 0, keys_ok = 0;
-    int st = 0;
-    for (i = 0; i < R->n_plots && !st; i++) {
-        st = cli_plot_publish(&R->plots[i], err, sizeof err);
-        if (st)
-            tool_error(R->plots[i].path, "%s", err);
-        else
-            plots_ok++;
-    }
-    if (R->sheet_path) {
-        for (i = 0; i < CLI_MODE_COUNT + CLI_COMPONENT_COUNT && !st; i++) {
-            st = tool_output_publish(&R->key_out[i], err, sizeof err);
-            if (st)
-                tool_error(R->key_path[i], "%s", err);
-            else
-                keys_ok++;
-        }
-        if (!st) {
-            st = tool_output_publish(&R->sheet_out, err, sizeof err);
-            if (st)
-                tool_error(R->sheet_path, "%s", err);
-        }
-        if (st) { /* undo the renames of this run */
-            for (i = 0; i < plots_ok; i++)
-                unlink(R->plots[i].path);
-            for (i = 0; i < keys_ok; i++)
-                unlink(R->key_path[i]);
-        }
-    }
-    return st;
-}
-
-static int write_sheet(const cli_opts *o, cli_render *R, const char *dir, const char *stem)
-{
-    enum { SHEET_TILES = CLI_PLOT_COUNT + CLI_EXT_PLOT_COUNT };
-    const cli_rgb8 *tiles[SHEET_TILES];
-    const char *captions[SHEET_TILES];
-    char capbuf[SHEET_TILES][48], title[256], kbuf[40], software[64];
-    cli_png_text text[3];
-    cli_rgb8 sheet;
-    size_t i;
-    int st;
-
-    memset(&sheet, 0, sizeof sheet);
-    /* rows: modes; columns: stand-alone (none), direct, luminance; then (spec 1.1) one row of the
-     * intensity and the H and V polariser images, and the rows of s1, s2, s3 */
-    for (i = 0; i < SHEET_TILES; i++) {
-        const cli_plot *pl = &R->plots[i];
-        tiles[i] = pl->tile.pixels ? &pl->tile : NULL;
-        if (pl->is_filter)
-            snprintf(capbuf[i], sizeof capbuf[i], "%s", cli_filter_plots[i - CLI_PLOT_COUNT].caption);
-        else
-            snprintf(capbuf[i], sizeof capbuf[i], "%s%s - %s", polvis_mode_name(pl->mode), pl->raw ? " raw" : "",
-                     cli_composition_name(pl->overlay));
-        captions[i] = capbuf[i];
-    }
-    cli_fmt_shortest(kbuf, sizeof kbuf, R->k); /* human-readable; the PNGs' metadata keeps %.17g */
-    snprintf(title, sizeof title, "%s - polvis spec %s - exposure %s (%s) - %s", stem,
-             polvis_spec_version_string(), kbuf, o->exposure_auto ? "auto" : "explicit",
-             polvis_layout_reduction_text(R->src->layout));
-    if (cli_contact_sheet(tiles, captions, CLI_COMPOSITION_COUNT, SHEET_TILES / CLI_COMPOSITION_COUNT, title,
-                          &sheet) != 0) {
-        tool_error(dir, "out of memory (contact sheet)");
-        return TOOL_EXIT_INTERNAL;
-    }
-    snprintf(software, sizeof software, PROG " %s", CLI_VERSION);
-    text[0].key = "polvis:spec";
-    text[0].value = polvis_spec_version_string();
-    text[1].key = "polvis:content";
-    text[1].value = "sheet";
-    text[2].key = "Software";
-    text[2].value = software;
-    st = png_to_output(&R->sheet_out, R->sheet_path, sheet.pixels, sheet.width, sheet.height, text, 3);
-    cli_rgb8_free(&sheet);
-    return st;
+    return cli_set_check_not_input(o, dir, stem);
 }
 
 /* ---- The passes ---------------------------------------------------------------------------------- */
@@ -667,9 +448,9 @@ static int render_all(const cli_opts *o, cli_render *R, const char *dir, const c
     if (!st)
         st = cli_budget_check(o, R->src, R->plots, R->n_plots, dir ? CLI_BUDGET_SHEET : 0, &R->threads);
     if (!st && dir)
-        st = ensure_dir(dir, &R->dir_created);
+        st = cli_set_ensure_dir(&R->set, dir);
     if (!st && dir)
-        st = open_key_and_sheet_outputs(R, dir, stem);
+        st = cli_set_open(&R->set, dir, stem);
     if (st)
         return st;
     memset(&ops, 0, sizeof ops);
@@ -682,11 +463,11 @@ static int render_all(const cli_opts *o, cli_render *R, const char *dir, const c
     if (!st)
         st = render_pass(o, R, &ops);
     if (!st && dir)
-        st = write_keys(R, dir);
+        st = cli_set_write_keys(&R->set, dir);
     if (!st && dir)
-        st = write_sheet(o, R, dir, stem);
+        st = cli_set_write_sheet(&R->set, o, R->plots, R->k, R->src->layout, dir, stem);
     if (!st)
-        st = publish_outputs(R);
+        st = cli_set_publish(&R->set, R->plots, R->n_plots);
     if (st)
         return st;
     if (o->stats)
@@ -730,14 +511,7 @@ int cli_run_render(const cli_opts *o)
     for (i = 0; i < R.n_plots; i++)
         cli_plot_free(&R.plots[i]);
     free(R.plots);
-    for (i = 0; i < CLI_MODE_COUNT + CLI_COMPONENT_COUNT; i++) {
-        tool_output_abort(&R.key_out[i]); /* no-op when published or never opened */
-        free(R.key_path[i]);
-    }
-    tool_output_abort(&R.sheet_out);
-    free(R.sheet_path);
-    if (st && st != TOOL_EXIT_STRICT && R.dir_created && rmdir(dir) != 0 && !o->quiet)
-        tool_error(dir, "warning: the output directory this run created could not be removed: %s", strerror(errno));
+    cli_set_end(&R.set, dir, st, o->quiet);
     free(stem);
     cli_source_free(&src);
     return st;

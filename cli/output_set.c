@@ -1,0 +1,254 @@
+/* output_set.c - the output set of --all and --demo (output_set.h): the colour keys and the contact
+ * sheet, and the all-or-none publication of every output of a run (render.c streams the plots).
+ *
+ * Order of a run, as render.c calls it: check that no key or sheet path is the input, make the
+ * directory, open the keys and the sheet (temporary files), [the plots are streamed], write the keys,
+ * write the sheet, publish everything, end (remove what is left unpublished; on failure the directory
+ * this run made).
+ */
+#include "output_set.h"
+
+#include "cli_fmt.h"
+#include "cli_png.h"
+#include "keys.h"
+
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* Key m of the set: the modes of outputs.h, then s1, s2, s3. */
+static uint32_t key_mode(unsigned m)
+{
+    return m < CLI_MODE_COUNT ? cli_modes[m].mode : cli_component_modes[m - CLI_MODE_COUNT].mode;
+}
+
+/* DIR/STEM.<mode>.key.png for m < CLI_KEY_COUNT, DIR/STEM.sheet.png for m == CLI_KEY_COUNT. */
+static char *set_path(unsigned m, const char *dir, const char *stem)
+{
+    return m < CLI_KEY_COUNT ? cli_output_path(dir, stem, polvis_mode_name(key_mode(m)), "key")
+                             : cli_output_path(dir, stem, "sheet", NULL);
+}
+
+int cli_is_input(const cli_opts *o, const char *path)
+{
+    struct stat st;
+    if (!o->input || strcmp(path, "-") == 0)
+        return 0;
+    if (stat(o->input, &st) != 0)
+        return 0;
+    return tool_same_file(path, st.st_dev, st.st_ino);
+}
+
+int cli_set_check_not_input(const cli_opts *o, const char *dir, const char *stem)
+{
+    unsigned m;
+    for (m = 0; m <= CLI_KEY_COUNT; m++) { /* the keys, then the sheet */
+        char *p = set_path(m, dir, stem);
+        int same = p ? cli_is_input(o, p) : 0;
+        if (same) {
+            tool_error(p, "refusing to overwrite the input file");
+            free(p);
+            return TOOL_EXIT_INPUT;
+        }
+        free(p);
+    }
+    return 0;
+}
+
+int cli_set_ensure_dir(cli_output_set *set, const char *dir)
+{
+    struct stat st;
+    set->dir_created = 0;
+    if (stat(dir, &st) == 0) {
+        if (!S_ISDIR(st.st_mode)) {
+            tool_error(dir, "not a directory");
+            return TOOL_EXIT_OUTPUT;
+        }
+        return 0;
+    }
+    if (mkdir(dir, 0777) == 0) {
+        set->dir_created = 1;
+        return 0;
+    }
+    if (errno != EEXIST) {
+        int e = errno;
+        tool_error(dir, "cannot create the output directory: %s", strerror(e));
+        return TOOL_EXIT_OUTPUT;
+    }
+    return 0;
+}
+
+/* Opened before the first output is written, so that a blocked name (a directory, an unwritable
+ * folder) stops the run before anything is written. */
+int cli_set_open(cli_output_set *set, const char *dir, const char *stem)
+{
+    char err[512];
+    unsigned m;
+    int st;
+    for (m = 0; m <= CLI_KEY_COUNT; m++) {
+        int is_sheet = m == CLI_KEY_COUNT;
+        char *path = set_path(m, dir, stem);
+        if (!path) {
+            tool_error(dir, "out of memory");
+            return TOOL_EXIT_INTERNAL;
+        }
+        if (is_sheet)
+            set->sheet_path = path;
+        else
+            set->key_path[m] = path;
+        st = tool_output_open(is_sheet ? &set->sheet_out : &set->key_out[m], path, err, sizeof err);
+        if (st) {
+            tool_error(path, "%s", err);
+            return st;
+        }
+    }
+    return 0;
+}
+
+/* One whole image to an opened output, finished (not yet renamed). */
+static int png_to_output(tool_output *out, const char *path, const uint8_t *rgb, uint32_t w, uint32_t h,
+                         const cli_png_text *text, size_t n)
+{
+    char err[512];
+    cli_png *png = NULL;
+    int st = cli_png_begin(&png, out->fp, w, h, text, n, err, sizeof err);
+    if (!st)
+        st = cli_png_rows(png, rgb, (ptrdiff_t)w * 3, h, err, sizeof err);
+    if (!st)
+        st = cli_png_end(png, err, sizeof err);
+    cli_png_destroy(png);
+    if (!st)
+        st = tool_output_finish(out, err, sizeof err);
+    if (st)
+        tool_error(path, "%s", err);
+    return st;
+}
+
+int cli_set_write_keys(cli_output_set *set, const char *dir)
+{
+    char software[64];
+    cli_png_text text[4];
+    unsigned m;
+    int st;
+
+    snprintf(software, sizeof software, PROG " %s", CLI_VERSION);
+    for (m = 0; m < CLI_KEY_COUNT; m++) {
+        cli_rgb8 key;
+        uint32_t mode = key_mode(m);
+        memset(&key, 0, sizeof key);
+        if (cli_legend(mode, POLVIS_OVERLAY_NONE, CLI_LEGEND_GREY, CLI_KEY_HEIGHT, &key) != 0) {
+            tool_error(dir, "out of memory (colour key)");
+            return TOOL_EXIT_INTERNAL;
+        }
+        text[0].key = "polvis:spec";
+        text[0].value = polvis_spec_version_string();
+        text[1].key = "polvis:content";
+        text[1].value = "key";
+        text[2].key = "polvis:mode";
+        text[2].value = polvis_mode_name(mode);
+        text[3].key = "Software";
+        text[3].value = software;
+        st = png_to_output(&set->key_out[m], set->key_path[m], key.pixels, key.width, key.height, text, 4);
+        cli_rgb8_free(&key);
+        if (st)
+            return st;
+    }
+    return 0;
+}
+
+int cli_set_write_sheet(cli_output_set *set, const cli_opts *o, const cli_plot *plots, double k,
+                        const polvis_layout *layout, const char *dir, const char *stem)
+{
+    enum { SHEET_TILES = CLI_PLOT_COUNT + CLI_EXT_PLOT_COUNT };
+    const cli_rgb8 *tiles[SHEET_TILES];
+    const char *captions[SHEET_TILES];
+    char capbuf[SHEET_TILES][48], title[256], kbuf[40], software[64];
+    cli_png_text text[3];
+    cli_rgb8 sheet;
+    size_t i;
+    int st;
+
+    memset(&sheet, 0, sizeof sheet);
+    /* rows: modes; columns: stand-alone (none), direct, luminance; then (spec 1.1) one row of the
+     * intensity and the H and V polariser images, and the rows of s1, s2, s3 */
+    for (i = 0; i < SHEET_TILES; i++) {
+        const cli_plot *pl = &plots[i];
+        tiles[i] = pl->tile.pixels ? &pl->tile : NULL;
+        if (pl->is_filter)
+            snprintf(capbuf[i], sizeof capbuf[i], "%s", cli_filter_plots[i - CLI_PLOT_COUNT].caption);
+        else
+            snprintf(capbuf[i], sizeof capbuf[i], "%s%s - %s", polvis_mode_name(pl->mode), pl->raw ? " raw" : "",
+                     cli_composition_name(pl->overlay));
+        captions[i] = capbuf[i];
+    }
+    cli_fmt_shortest(kbuf, sizeof kbuf, k); /* human-readable; the PNGs' metadata keeps %.17g */
+    snprintf(title, sizeof title, "%s - polvis spec %s - exposure %s (%s) - %s", stem,
+             polvis_spec_version_string(), kbuf, o->exposure_auto ? "auto" : "explicit",
+             polvis_layout_reduction_text(layout));
+    if (cli_contact_sheet(tiles, captions, CLI_COMPOSITION_COUNT, SHEET_TILES / CLI_COMPOSITION_COUNT, title,
+                          &sheet) != 0) {
+        tool_error(dir, "out of memory (contact sheet)");
+        return TOOL_EXIT_INTERNAL;
+    }
+    snprintf(software, sizeof software, PROG " %s", CLI_VERSION);
+    text[0].key = "polvis:spec";
+    text[0].value = polvis_spec_version_string();
+    text[1].key = "polvis:content";
+    text[1].value = "sheet";
+    text[2].key = "Software";
+    text[2].value = software;
+    st = png_to_output(&set->sheet_out, set->sheet_path, sheet.pixels, sheet.width, sheet.height, text, 3);
+    cli_rgb8_free(&sheet);
+    return st;
+}
+
+int cli_set_publish(cli_output_set *set, cli_plot *plots, size_t n_plots)
+{
+    char err[512];
+    size_t i, plots_ok = 0, keys_ok = 0;
+    int st = 0;
+    for (i = 0; i < n_plots && !st; i++) {
+        st = cli_plot_publish(&plots[i], err, sizeof err);
+        if (st)
+            tool_error(plots[i].path, "%s", err);
+        else
+            plots_ok++;
+    }
+    if (set->sheet_path) {
+        for (i = 0; i < CLI_KEY_COUNT && !st; i++) {
+            st = tool_output_publish(&set->key_out[i], err, sizeof err);
+            if (st)
+                tool_error(set->key_path[i], "%s", err);
+            else
+                keys_ok++;
+        }
+        if (!st) {
+            st = tool_output_publish(&set->sheet_out, err, sizeof err);
+            if (st)
+                tool_error(set->sheet_path, "%s", err);
+        }
+        if (st) { /* undo the renames of this run */
+            for (i = 0; i < plots_ok; i++)
+                unlink(plots[i].path);
+            for (i = 0; i < keys_ok; i++)
+                unlink(set->key_path[i]);
+        }
+    }
+    return st;
+}
+
+void cli_set_end(cli_output_set *set, const char *dir, int st, int quiet)
+{
+    size_t i;
+    for (i = 0; i < CLI_KEY_COUNT; i++) {
+        tool_output_abort(&set->key_out[i]); /* no-op when published or never opened */
+        free(set->key_path[i]);
+    }
+    tool_output_abort(&set->sheet_out);
+    free(set->sheet_path);
+    if (st && st != TOOL_EXIT_STRICT && set->dir_created && rmdir(dir) != 0 && !quiet)
+        tool_error(dir, "warning: the output directory this run created could not be removed: %s", strerror(errno));
+}
