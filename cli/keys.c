@@ -303,6 +303,80 @@ static int draw_sanity_key(cli_rgb8 *img, const legend_layout *lay, uint32_t ove
     return 0;
 }
 
+/* The ramp keys (DOP, chirality, s1..s3), one row each: labels top / middle / bottom, the values of the
+ * top and the bottom row, the Stokes vector of a value. NULL for a mode drawn otherwise. */
+typedef struct ramp_row {
+    uint32_t mode;
+    const char *labels[3];
+    double top_value, bottom_value;
+    ramp_state_fn state;
+} ramp_row;
+
+static const ramp_row *ramp_row_of(uint32_t mode)
+{
+    static const ramp_row rows[] = {
+        { POLVIS_MODE_DOP, { "1", "0.5", "0" }, 1.0, 0.0, dop_state },
+        { POLVIS_MODE_CHIRALITY, { "R +1", "0", "L -1" }, 1.0, -1.0, chirality_state },
+        { POLVIS_MODE_S1, { "H +1", "0", "V -1" }, 1.0, -1.0, s1_state },
+        { POLVIS_MODE_S2, { "/ +1", "0", "\\ -1" }, 1.0, -1.0, s2_state },
+        { POLVIS_MODE_S3, { "R +1", "0", "L -1" }, 1.0, -1.0, chirality_state },
+    };
+    size_t i;
+    for (i = 0; i < sizeof rows / sizeof rows[0]; i++)
+        if (rows[i].mode == mode)
+            return &rows[i];
+    return NULL;
+}
+
+/* The size of a mode's key drawing, from the key area's height (one field set per kind of key). */
+typedef struct key_size {
+    uint32_t content_w;  /* width of the key and its labels */
+    uint32_t bar_w;      /* ramps */
+    uint32_t side;       /* TOP: the square */
+    uint32_t radius, lm; /* plane: the disc and its label margin */
+    sanity_grid grid;    /* sanity: the swatches */
+} key_size;
+
+static key_size size_key(uint32_t mode, uint32_t height, const legend_layout *lay)
+{
+    const ramp_row *ramp = ramp_row_of(mode);
+    key_size z;
+    memset(&z, 0, sizeof z);
+    if (ramp) {
+        z.bar_w = lay->key_h / 4 < 12 ? 12 : lay->key_h / 4;
+        z.content_w = ramp_width(z.bar_w, ramp->labels, lay->scale);
+    } else if (mode == POLVIS_MODE_TOP) {
+        z.side = lay->key_h - lay->th - 2; /* room for the x labels below */
+        if (z.side > height * 3 / 4)
+            z.side = height * 3 / 4;     /* a square key no wider than 3/4 of the height */
+        z.content_w = z.side + LEGEND_GAP + cli_text_width("DOP", lay->scale);
+    } else if (mode == POLVIS_MODE_PLANE) {
+        z.lm = 9 + 7 * lay->scale; /* tick, gaps and a label's cap height (see draw_plane_key) */
+        z.radius = (lay->key_h - z.lm - 1) / 2;
+        if (z.radius > (height * 3 / 4 - 1) / 2)
+            z.radius = (height * 3 / 4 - 1) / 2; /* a disc no wider than 3/4 of the height */
+        z.content_w = 2 * z.lm + 2 * z.radius + 1;
+    } else { /* SANITY */
+        z.grid = sanity_layout(lay);
+        z.content_w = ((5 + z.grid.per_col - 1) / z.grid.per_col) * z.grid.col_w;
+    }
+    return z;
+}
+
+static int draw_key(cli_rgb8 *out, const legend_layout *lay, uint32_t mode, uint32_t overlay, double grey,
+                    const key_size *z)
+{
+    const ramp_row *ramp = ramp_row_of(mode);
+    if (ramp)
+        return draw_ramp(out, lay, mode, overlay, grey, z->bar_w, ramp->top_value, ramp->bottom_value,
+                         ramp->state, ramp->labels);
+    if (mode == POLVIS_MODE_TOP)
+        return draw_top_key(out, lay, overlay, grey, z->side);
+    if (mode == POLVIS_MODE_PLANE)
+        return draw_plane_key(out, lay, overlay, grey, z->radius, z->lm);
+    return draw_sanity_key(out, lay, overlay, grey, &z->grid);
+}
+
 /* The colour key of a mode. Layout (black background, white text, text scale 1, or 2 from height 384):
  * a caption line "<mode>, <composition>" at the top (4 px margins), then the key, top-aligned:
  *   DOP        vertical ramp, DOP 1 (top) .. 0 (bottom) of horizontally polarised light; labels 1, 0.5, 0.
@@ -318,17 +392,12 @@ static int draw_sanity_key(cli_rgb8 *img, const legend_layout *lay, uint32_t ove
  * width depends on the mode and the height only, not on the composition. */
 int cli_legend(uint32_t mode, uint32_t overlay, double grey, uint32_t height, cli_rgb8 *out)
 {
-    static const char *const dop_labels[3] = { "1", "0.5", "0" };
-    static const char *const chir_labels[3] = { "R +1", "0", "L -1" };
-    static const char *const s1_labels[3] = { "H +1", "0", "V -1" };
-    static const char *const s2_labels[3] = { "/ +1", "0", "\\ -1" };
     const cli_mode_row *mrow = cli_mode_row_of(mode);
     const char *mt = mrow ? mrow->key_title : NULL, *ot = cli_composition_name(overlay);
-    char caption[64];
+    char caption[64], widest[64];
     legend_layout lay;
-    uint32_t content_w = 0, width, bar_w = 0, side = 0, radius = 0, lm = 0;
-    sanity_grid grid = { 0, 0, 0, 0 };
-    int rc = 0;
+    key_size z;
+    uint32_t width;
 
     if (!out)
         return -1;
@@ -350,77 +419,17 @@ int cli_legend(uint32_t mode, uint32_t overlay, double grey, uint32_t height, cl
     lay.key_x = LEGEND_MARGIN;
     lay.key_y = LEGEND_MARGIN + lay.th + 6;
     lay.key_h = height - lay.key_y - LEGEND_MARGIN;
+    z = size_key(mode, height, &lay);
 
-    switch (mode) {
-    case POLVIS_MODE_DOP:
-    case POLVIS_MODE_CHIRALITY:
-        bar_w = lay.key_h / 4 < 12 ? 12 : lay.key_h / 4;
-        content_w = ramp_width(bar_w, mode == POLVIS_MODE_DOP ? dop_labels : chir_labels, lay.scale);
-        break;
-    case POLVIS_MODE_S1:
-    case POLVIS_MODE_S2:
-    case POLVIS_MODE_S3:
-        bar_w = lay.key_h / 4 < 12 ? 12 : lay.key_h / 4;
-        content_w = ramp_width(bar_w, mode == POLVIS_MODE_S1 ? s1_labels : mode == POLVIS_MODE_S2 ? s2_labels
-                                                                                        : chir_labels, lay.scale);
-        break;
-    case POLVIS_MODE_TOP:
-        side = lay.key_h - lay.th - 2; /* room for the x labels below */
-        if (side > height * 3 / 4)
-            side = height * 3 / 4;     /* a square key no wider than 3/4 of the height */
-        content_w = side + LEGEND_GAP + cli_text_width("DOP", lay.scale);
-        break;
-    case POLVIS_MODE_PLANE:
-        lm = 9 + 7 * lay.scale; /* tick, gaps and a label's cap height (see draw_plane_key) */
-        radius = (lay.key_h - lm - 1) / 2;
-        if (radius > (height * 3 / 4 - 1) / 2)
-            radius = (height * 3 / 4 - 1) / 2; /* a disc no wider than 3/4 of the height */
-        content_w = 2 * lm + 2 * radius + 1;
-        break;
-    default: /* SANITY */
-        grid = sanity_layout(&lay);
-        content_w = ((5 + grid.per_col - 1) / grid.per_col) * grid.col_w;
-        break;
-    }
     /* The width is sized for the longest composition word, so the three keys of a mode line up. */
-    {
-        char widest[64];
-        strcpy(widest, mt);
-        strcat(widest, ", stand-alone");
-        width = 2 * LEGEND_MARGIN + max_u32(content_w, max_u32(cli_text_width(caption, lay.scale),
-                                                                cli_text_width(widest, lay.scale)));
-    }
+    strcpy(widest, mt);
+    strcat(widest, ", stand-alone");
+    width = 2 * LEGEND_MARGIN + max_u32(z.content_w, max_u32(cli_text_width(caption, lay.scale),
+                                                              cli_text_width(widest, lay.scale)));
     if (cli_rgb8_alloc(out, width, height, cli_black) != 0)
         return -1;
     cli_draw_text(out, LEGEND_MARGIN, LEGEND_MARGIN, lay.scale, caption, cli_white);
-
-    switch (mode) {
-    case POLVIS_MODE_DOP:
-        rc = draw_ramp(out, &lay, mode, overlay, grey, bar_w, 1.0, 0.0, dop_state, dop_labels);
-        break;
-    case POLVIS_MODE_CHIRALITY:
-        rc = draw_ramp(out, &lay, mode, overlay, grey, bar_w, 1.0, -1.0, chirality_state, chir_labels);
-        break;
-    case POLVIS_MODE_S1:
-        rc = draw_ramp(out, &lay, mode, overlay, grey, bar_w, 1.0, -1.0, s1_state, s1_labels);
-        break;
-    case POLVIS_MODE_S2:
-        rc = draw_ramp(out, &lay, mode, overlay, grey, bar_w, 1.0, -1.0, s2_state, s2_labels);
-        break;
-    case POLVIS_MODE_S3:
-        rc = draw_ramp(out, &lay, mode, overlay, grey, bar_w, 1.0, -1.0, chirality_state, chir_labels);
-        break;
-    case POLVIS_MODE_TOP:
-        rc = draw_top_key(out, &lay, overlay, grey, side);
-        break;
-    case POLVIS_MODE_PLANE:
-        rc = draw_plane_key(out, &lay, overlay, grey, radius, lm);
-        break;
-    default:
-        rc = draw_sanity_key(out, &lay, overlay, grey, &grid);
-        break;
-    }
-    if (rc != 0) {
+    if (draw_key(out, &lay, mode, overlay, grey, &z) != 0) {
         cli_rgb8_free(out);
         return -1;
     }
