@@ -130,52 +130,47 @@ void cli_plot_free(cli_plot *pl)
     memset(pl, 0, sizeof *pl);
 }
 
-/* Builds legend/label, opens the output and writes the PNG header and the label strip. */
-int cli_plot_begin(cli_plot *pl, const cli_opts *o, const cli_source *src, double k, char *err, size_t err_size)
+/* --legend: the colour key right of the plot, both centred vertically in the body. */
+static int plot_add_legend(cli_plot *pl, uint32_t h, char *err, size_t err_size)
 {
-    char kbuf[40];
-    const char *rule = o->exposure_auto ? "auto" : "explicit";
-    cli_png_text text[9];
-    char software[64];
-    uint32_t w = cli_plot_width(pl, src->width), h = src->height, r;
-    size_t nt;
-    int st;
+    uint32_t lh = h < 64 ? 64 : (h > 512 ? 512 : h);
+    if (cli_legend(pl->mode, pl->overlay, CLI_LEGEND_GREY, lh, &pl->legend) != 0) {
+        snprintf(err, err_size, "out of memory (legend)");
+        return TOOL_EXIT_INTERNAL;
+    }
+    pl->has_legend = 1;
+    pl->total_w = pl->plot_w + pl->legend.width;
+    pl->body_h = h > pl->legend.height ? h : pl->legend.height;
+    pl->plot_y0 = (pl->body_h - h) / 2;
+    pl->legend_y0 = (pl->body_h - pl->legend.height) / 2;
+    return 0;
+}
 
-    pl->plot_w = w;
-    pl->plot_h = h;
-    pl->body_h = h;
-    pl->total_w = w;
-    if (o->legend && !pl->is_filter) { /* a filter image is an image: it has no colour key */
-        uint32_t lh = h < 64 ? 64 : (h > 512 ? 512 : h);
-        if (cli_legend(pl->mode, pl->overlay, CLI_LEGEND_GREY, lh, &pl->legend) != 0) {
-            snprintf(err, err_size, "out of memory (legend)");
-            return TOOL_EXIT_INTERNAL;
-        }
-        pl->has_legend = 1;
-        pl->total_w = w + pl->legend.width;
-        pl->body_h = h > pl->legend.height ? h : pl->legend.height;
-        pl->plot_y0 = (pl->body_h - h) / 2;
-        pl->legend_y0 = (pl->body_h - pl->legend.height) / 2;
+/* --label: the strip on top, as wide as the body; the text names the plot and the spec version. */
+static int plot_add_label(cli_plot *pl, char *err, size_t err_size)
+{
+    char text_buf[160];
+    const cli_mode_row *m = cli_mode_row_of(pl->mode);
+    const cli_composition_row *c = cli_composition_row_of(pl->overlay);
+    if (pl->is_filter)
+        snprintf(text_buf, sizeof text_buf, "%s %s - polvis spec %s",
+                 pl->mode == CLI_MODE_INTENSITY ? "intensity" : "polariser", pl->filter_text,
+                 polvis_spec_version_string());
+    else
+        snprintf(text_buf, sizeof text_buf, "%s%s - %s - polvis spec %s", m ? m->title : "?",
+                 pl->raw ? " (raw)" : "", c ? c->title : "?", polvis_spec_version_string());
+    if (cli_label_strip(pl->total_w, text_buf, &pl->label) != 0) {
+        snprintf(err, err_size, "out of memory (label)");
+        return TOOL_EXIT_INTERNAL;
     }
-    pl->total_h = pl->body_h;
-    if (o->label) {
-        char text_buf[160];
-        const cli_mode_row *m = cli_mode_row_of(pl->mode);
-        const cli_composition_row *c = cli_composition_row_of(pl->overlay);
-        if (pl->is_filter)
-            snprintf(text_buf, sizeof text_buf, "%s %s - polvis spec %s",
-                     pl->mode == CLI_MODE_INTENSITY ? "intensity" : "polariser", pl->filter_text,
-                     polvis_spec_version_string());
-        else
-            snprintf(text_buf, sizeof text_buf, "%s%s - %s - polvis spec %s", m ? m->title : "?",
-                     pl->raw ? " (raw)" : "", c ? c->title : "?", polvis_spec_version_string());
-        if (cli_label_strip(pl->total_w, text_buf, &pl->label) != 0) {
-            snprintf(err, err_size, "out of memory (label)");
-            return TOOL_EXIT_INTERNAL;
-        }
-        pl->has_label = 1;
-        pl->total_h += pl->label.height;
-    }
+    pl->has_label = 1;
+    pl->total_h += pl->label.height;
+    return 0;
+}
+
+/* The buffers of the streaming: a composed row (legend or label), and the tile's column sums. */
+static int plot_alloc_buffers(cli_plot *pl, uint32_t w, uint32_t h, char *err, size_t err_size)
+{
     if (pl->has_legend || pl->has_label) {
         pl->rowbuf = malloc((size_t)pl->total_w * 3);
         if (!pl->rowbuf) {
@@ -195,8 +190,15 @@ int cli_plot_begin(cli_plot *pl, const cli_opts *o, const cli_source *src, doubl
             return TOOL_EXIT_INTERNAL;
         }
     }
-    snprintf(kbuf, sizeof kbuf, "%.17g", k);
-    snprintf(software, sizeof software, PROG " %s", CLI_VERSION);
+    return 0;
+}
+
+/* The PNG text chunks of a plot (spec R13; polvis:filter 16.9, polvis:component 17.4), in this order.
+ * The values point into kbuf (the exposure, %.17g) and software, which the caller keeps. Returns n. */
+static size_t plot_text_chunks(const cli_plot *pl, const cli_opts *o, const cli_source *src, const char *kbuf,
+                               const char *software, cli_png_text text[9])
+{
+    size_t nt;
     text[0].key = "polvis:spec";
     text[0].value = polvis_spec_version_string();
     text[1].key = "polvis:mode";
@@ -207,7 +209,7 @@ int cli_plot_begin(cli_plot *pl, const cli_opts *o, const cli_source *src, doubl
     text[3].key = "polvis:exposure";
     text[3].value = kbuf;
     text[4].key = "polvis:exposure-rule";
-    text[4].value = rule;
+    text[4].value = o->exposure_auto ? "auto" : "explicit";
     text[5].key = "polvis:reduction";
     text[5].value = polvis_layout_reduction_text(src->layout);
     text[6].key = "polvis:layout";
@@ -222,7 +224,14 @@ int cli_plot_begin(cli_plot *pl, const cli_opts *o, const cli_source *src, doubl
     }
     text[nt].key = "Software";
     text[nt++].value = software;
-    st = tool_output_open(&pl->out, pl->path, err, err_size);
+    return nt;
+}
+
+/* Opens the output (a temporary file), writes the PNG header and the label strip. */
+static int plot_open_png(cli_plot *pl, const cli_png_text *text, size_t nt, char *err, size_t err_size)
+{
+    uint32_t r;
+    int st = tool_output_open(&pl->out, pl->path, err, err_size);
     if (st)
         return st;
     pl->opened = 1;
@@ -236,6 +245,32 @@ int cli_plot_begin(cli_plot *pl, const cli_opts *o, const cli_source *src, doubl
                 return st;
         }
     return 0;
+}
+
+/* Builds legend/label, opens the output and writes the PNG header and the label strip. */
+int cli_plot_begin(cli_plot *pl, const cli_opts *o, const cli_source *src, double k, char *err, size_t err_size)
+{
+    char kbuf[40], software[64];
+    cli_png_text text[9];
+    uint32_t w = cli_plot_width(pl, src->width), h = src->height;
+    int st = 0;
+
+    pl->plot_w = w;
+    pl->plot_h = h;
+    pl->body_h = h;
+    pl->total_w = w;
+    if (o->legend && !pl->is_filter) /* a filter image is an image: it has no colour key */
+        st = plot_add_legend(pl, h, err, err_size);
+    pl->total_h = pl->body_h;
+    if (!st && o->label)
+        st = plot_add_label(pl, err, err_size);
+    if (!st)
+        st = plot_alloc_buffers(pl, w, h, err, err_size);
+    if (st)
+        return st;
+    snprintf(kbuf, sizeof kbuf, "%.17g", k);
+    snprintf(software, sizeof software, PROG " %s", CLI_VERSION);
+    return plot_open_png(pl, text, plot_text_chunks(pl, o, src, kbuf, software, text), err, err_size);
 }
 
 int cli_plot_finish(cli_plot *pl, char *err, size_t err_size)
