@@ -170,79 +170,89 @@ void cli_layout_params_from_opts(const cli_opts *o, polvis_layout_params *lp)
     }
 }
 
-/* Opens the input (EXR file or the demo scene), builds the layout and the band producer. */
-int cli_source_open(const cli_opts *o, cli_source *s)
-{
-    char err[512], detail[512];
-    polvis_layout_params lp;
-    polvis_result r;
-    uint32_t k, i;
-    int st;
+/* The input, step by step. Each step names the input in its one-line error and returns the exit status;
+ * cli_source_free undoes whatever was done. */
 
-    memset(s, 0, sizeof *s);
-    cli_layout_params_from_opts(o, &lp);
-    lp.handedness = o->handedness;
-    if (o->demo) {
-        s->label = "demo scene";
-        s->is_mem = 1;
-        if (cli_demo_scene(&s->img) != 0) {
-            tool_error(s->label, "out of memory");
-            return TOOL_EXIT_INTERNAL;
-        }
-        s->names = (const char *const *)s->img.names;
-        s->count = s->img.channel_count;
-        s->width = s->img.width;
-        s->height = s->img.height;
-    } else if (cli_camera_input(o)) {
-        uint64_t nsat = 0;
-        s->label = o->input;
-        s->is_mem = 1;
-        st = cli_camera_image(o, &s->img, &nsat, NULL);
-        if (st)
-            return st;
-        if (nsat && !o->quiet)
-            tool_error(s->label, "warning: %llu saturated pixel%s: S0..S2 are NaN there (flagged non-finite by the "
-                         "sanity mode, spec E.5)", (unsigned long long)nsat, nsat == 1 ? "" : "s");
-        s->names = (const char *const *)s->img.names;
-        s->count = s->img.channel_count;
-        s->width = s->img.width;
-        s->height = s->img.height;
-    } else {
-        s->label = o->input;
-        st = cli_exr_open(o->input, &s->exr, err, sizeof err);
-        if (st) {
-            tool_error(s->label, "%s", err);
-            return st;
-        }
-        st = cli_select_part(o, s->exr, s->label, &s->part);
-        if (st)
-            return st;
-        s->pinfo = cli_exr_get_part(s->exr, s->part);
-        st = cli_exr_check_part(s->exr, s->part, o->max_pixels, err, sizeof err);
-        if (st) {
-            tool_error(s->label, "%s", err);
-            return st;
-        }
-        if (s->pinfo->channel_count == 0)
-            return layout_error(s->label, POLVIS_ERR_NO_STOKES, NULL, NULL, 0);
-        if (!o->handedness) {
-            if (s->pinfo->handedness_bad_type) {
-                tool_error(s->label, "%s", "the polarisationHandedness attribute is not a string "
-                         "(override it with --handedness left|right)");
-                return TOOL_EXIT_INPUT;
-            }
-            lp.handedness = s->pinfo->handedness;
-        }
-        if (s->pinfo->has_chromaticities)
-            lp.chromaticities = s->pinfo->chromaticities;
-        s->names = s->pinfo->channel_names;
-        s->count = s->pinfo->channel_count;
-        s->width = (uint32_t)((int64_t)s->pinfo->data_window[2] - s->pinfo->data_window[0] + 1);
-        s->height = (uint32_t)((int64_t)s->pinfo->data_window[3] - s->pinfo->data_window[1] + 1);
+/* The built-in demo scene (cli_demo.c), in memory. */
+static int open_demo(cli_source *s)
+{
+    s->label = "demo scene";
+    s->is_mem = 1;
+    if (cli_demo_scene(&s->img) != 0) {
+        tool_error(s->label, "out of memory");
+        return TOOL_EXIT_INTERNAL;
     }
-    r = polvis_layout_create(&lp, s->names, s->count, &s->layout, detail, sizeof detail);
-    if (r != POLVIS_OK)
-        return layout_error(s->label, r, detail, s->names, s->count);
+    s->names = (const char *const *)s->img.names;
+    s->count = s->img.channel_count;
+    s->width = s->img.width;
+    s->height = s->img.height;
+    return 0;
+}
+
+/* --camera / --angles: the Stokes image of the exposures (camera.c, spec Appendix E), in memory. */
+static int open_camera(const cli_opts *o, cli_source *s)
+{
+    uint64_t nsat = 0;
+    int st;
+    s->label = o->input;
+    s->is_mem = 1;
+    st = cli_camera_image(o, &s->img, &nsat, NULL);
+    if (st)
+        return st;
+    if (nsat && !o->quiet)
+        tool_error(s->label, "warning: %llu saturated pixel%s: S0..S2 are NaN there (flagged non-finite by the "
+                     "sanity mode, spec E.5)", (unsigned long long)nsat, nsat == 1 ? "" : "s");
+    s->names = (const char *const *)s->img.names;
+    s->count = s->img.channel_count;
+    s->width = s->img.width;
+    s->height = s->img.height;
+    return 0;
+}
+
+/* An OpenEXR file: the part (--part), its checks, and what its header adds to the layout parameters
+ * (the handedness attribute unless --handedness, the chromaticities). */
+static int open_exr(const cli_opts *o, cli_source *s, polvis_layout_params *lp)
+{
+    char err[512];
+    int st;
+    s->label = o->input;
+    st = cli_exr_open(o->input, &s->exr, err, sizeof err);
+    if (st) {
+        tool_error(s->label, "%s", err);
+        return st;
+    }
+    st = cli_select_part(o, s->exr, s->label, &s->part);
+    if (st)
+        return st;
+    s->pinfo = cli_exr_get_part(s->exr, s->part);
+    st = cli_exr_check_part(s->exr, s->part, o->max_pixels, err, sizeof err);
+    if (st) {
+        tool_error(s->label, "%s", err);
+        return st;
+    }
+    if (s->pinfo->channel_count == 0)
+        return layout_error(s->label, POLVIS_ERR_NO_STOKES, NULL, NULL, 0);
+    if (!o->handedness) {
+        if (s->pinfo->handedness_bad_type) {
+            tool_error(s->label, "%s", "the polarisationHandedness attribute is not a string "
+                     "(override it with --handedness left|right)");
+            return TOOL_EXIT_INPUT;
+        }
+        lp->handedness = s->pinfo->handedness;
+    }
+    if (s->pinfo->has_chromaticities)
+        lp->chromaticities = s->pinfo->chromaticities;
+    s->names = s->pinfo->channel_names;
+    s->count = s->pinfo->channel_count;
+    s->width = (uint32_t)((int64_t)s->pinfo->data_window[2] - s->pinfo->data_window[0] + 1);
+    s->height = (uint32_t)((int64_t)s->pinfo->data_window[3] - s->pinfo->data_window[1] + 1);
+    return 0;
+}
+
+/* s->needed[i] = 1 for every input channel the layout reads: only those are decoded. */
+static int mark_needed(cli_source *s)
+{
+    uint32_t k, i;
     s->needed = calloc(s->count + 1, 1);
     if (!s->needed) {
         tool_error(s->label, "out of memory");
@@ -254,6 +264,14 @@ int cli_source_open(const cli_opts *o, cli_source *s)
             if (idx >= 0 && (size_t)idx < s->count)
                 s->needed[idx] = 1;
         }
+    return 0;
+}
+
+/* The band producer: bands of the in-memory image, or of the EXR part (its needed channels checked). */
+static int make_producer(cli_source *s)
+{
+    char err[512];
+    int st;
     if (s->is_mem) {
         s->producer.width = s->width;
         s->producer.height = s->height;
@@ -263,15 +281,43 @@ int cli_source_open(const cli_opts *o, cli_source *s)
         s->producer.decode = mem_decode;
         s->producer.ctx = &s->img;
         s->have_producer = 1;
-    } else {
-        st = cli_exr_check_channels(s->exr, s->part, s->needed, err, sizeof err);
-        if (!st)
-            st = cli_exr_producer(s->exr, s->part, s->needed, &s->producer, err, sizeof err);
-        if (st) {
-            tool_error(s->label, "%s", err);
-            return st;
-        }
-        s->have_producer = 1;
+        return 0;
     }
+    st = cli_exr_check_channels(s->exr, s->part, s->needed, err, sizeof err);
+    if (!st)
+        st = cli_exr_producer(s->exr, s->part, s->needed, &s->producer, err, sizeof err);
+    if (st) {
+        tool_error(s->label, "%s", err);
+        return st;
+    }
+    s->have_producer = 1;
     return 0;
+}
+
+/* Opens the input (EXR file or the demo scene), builds the layout and the band producer. */
+int cli_source_open(const cli_opts *o, cli_source *s)
+{
+    char detail[512];
+    polvis_layout_params lp;
+    polvis_result r;
+    int st;
+
+    memset(s, 0, sizeof *s);
+    cli_layout_params_from_opts(o, &lp);
+    lp.handedness = o->handedness;
+    if (o->demo)
+        st = open_demo(s);
+    else if (cli_camera_input(o))
+        st = open_camera(o, s);
+    else
+        st = open_exr(o, s, &lp);
+    if (st)
+        return st;
+    r = polvis_layout_create(&lp, s->names, s->count, &s->layout, detail, sizeof detail);
+    if (r != POLVIS_OK)
+        return layout_error(s->label, r, detail, s->names, s->count);
+    st = mark_needed(s);
+    if (!st)
+        st = make_producer(s);
+    return st;
 }
