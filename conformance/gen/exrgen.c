@@ -166,150 +166,206 @@ static void once(const gen_ctx *g, int *flag, const char *directive)
 
 static const char *const comp_names[] = {"none", "rle", "zips", "zip", "piz", "pxr24", "b44", "b44a", "dwaa", "dwab"};
 
+/* ---- The directives: one function each, called with the current part and the rest of the line ---- */
+
+typedef void (*directive_fn)(gen_ctx *g, gen_part *p, const char *kw, char **s);
+
+/* part [NAME]: a new part (the only directive that needs no current part). */
+static void start_part(gen_ctx *g, char **s)
+{
+    char *name = next_token(s);
+    gen_part *p;
+    size_t i;
+    no_more(g, s, "part NAME");
+    if (g->nparts == g->cap) {
+        g->cap = g->cap ? 2 * g->cap : 4;
+        g->parts = (gen_part *)xrealloc(g->parts, g->cap * sizeof *g->parts);
+    }
+    p = &g->parts[g->nparts++];
+    memset(p, 0, sizeof *p);
+    p->line = g->line;
+    p->comp = 3;
+    if (name != NULL) {
+        for (i = 0; i + 1 < g->nparts; i++)
+            if (g->parts[i].name && strcmp(g->parts[i].name, name) == 0)
+                die_manifest(g, "duplicate part name '%s'", name);
+        p->name = xstrdup(name);
+    }
+}
+
+static void d_size(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    once(g, &p->has_size, kw);
+    p->w = (uint32_t)parse_int(g, "width", next_token(s), 1, INT32_MAX);
+    p->h = (uint32_t)parse_int(g, "height", next_token(s), 1, INT32_MAX);
+    no_more(g, s, kw);
+}
+
+static void d_origin(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    once(g, &p->has_origin, kw);
+    p->x0 = (int32_t)parse_int(g, "XMIN", next_token(s), INT32_MIN / 2, INT32_MAX / 2);
+    p->y0 = (int32_t)parse_int(g, "YMIN", next_token(s), INT32_MIN / 2, INT32_MAX / 2);
+    no_more(g, s, kw);
+}
+
+static void d_display(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    static const char *const what[4] = {"XMIN", "YMIN", "XMAX", "YMAX"};
+    int i;
+    once(g, &p->has_display, kw);
+    for (i = 0; i < 4; i++)
+        p->d[i] = (int32_t)parse_int(g, what[i], next_token(s), INT32_MIN / 2, INT32_MAX / 2);
+    if (p->d[2] < p->d[0] || p->d[3] < p->d[1])
+        die_manifest(g, "empty display window (XMAX < XMIN or YMAX < YMIN)");
+    no_more(g, s, kw);
+}
+
+static void d_compression(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    char *t = next_token(s);
+    int i;
+    once(g, &p->has_comp, kw);
+    if (t == NULL)
+        die_manifest(g, "missing compression name");
+    for (i = 0; i < 10; i++)
+        if (strcmp(t, comp_names[i]) == 0)
+            break;
+    if (i == 10)
+        die_manifest(g, "unknown compression '%s' (none rle zips zip piz pxr24 b44 b44a dwaa dwab)", t);
+    p->comp = i;
+    no_more(g, s, kw);
+}
+
+static void d_tiles(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    once(g, &p->has_tiles, kw);
+    p->tw = (uint32_t)parse_int(g, "tile width", next_token(s), 1, INT32_MAX);
+    p->th = (uint32_t)parse_int(g, "tile height", next_token(s), 1, INT32_MAX);
+    no_more(g, s, kw);
+}
+
+static void d_lineorder(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    char *t = next_token(s);
+    once(g, &p->has_order, kw);
+    if (t != NULL && strcmp(t, "increasing") == 0)
+        p->decreasing = 0;
+    else if (t != NULL && strcmp(t, "decreasing") == 0)
+        p->decreasing = 1;
+    else
+        die_manifest(g, "bad line order '%s' (increasing or decreasing)", t ? t : "");
+    no_more(g, s, kw);
+}
+
+static void d_attr_string(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    char *name = next_token(s);
+    (void)kw;
+    if (name == NULL)
+        die_manifest(g, "missing attribute name");
+    if (strcmp(name, "polarisationHandedness") != 0)
+        die_manifest(g, "unsupported string attribute '%s' (only polarisationHandedness)", name);
+    once(g, &p->has_hand, "attr-string polarisationHandedness");
+    while (**s == ' ' || **s == '\t')
+        (*s)++;
+    p->hand = xstrdup(*s); /* the rest of the line, verbatim */
+}
+
+static void d_attr_chromaticities(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    int i;
+    once(g, &p->has_chroma, kw);
+    for (i = 0; i < 8; i++) {
+        char *t = next_token(s), *end;
+        double v;
+        if (t == NULL)
+            die_manifest(g, "attr-chromaticities needs 8 numbers (RX RY GX GY BX BY WX WY)");
+        errno = 0;
+        v = strtod(t, &end);
+        if (errno != 0 || end == t || *end != '\0' || !isfinite(v))
+            die_manifest(g, "bad chromaticity '%s'", t);
+        p->chroma[i] = (float)v;
+    }
+    no_more(g, s, kw);
+}
+
+static void d_deep(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    once(g, &p->deep, kw);
+    no_more(g, s, kw);
+}
+
+/* channel NAME half|float|uint RAWFILE [XS YS] (the raw file is read after the whole manifest). */
+static void d_channel(gen_ctx *g, gen_part *p, const char *kw, char **s)
+{
+    char *name = next_token(s), *type = next_token(s), *raw = next_token(s), *t;
+    gen_channel *c;
+    size_t i;
+    (void)kw;
+    if (name == NULL || type == NULL || raw == NULL)
+        die_manifest(g, "usage: channel NAME half|float|uint RAWFILE [XS YS]");
+    for (i = 0; i < p->nch; i++)
+        if (strcmp(p->ch[i].name, name) == 0)
+            die_manifest(g, "duplicate channel '%s'", name);
+    if (strlen(name) > 255)
+        die_manifest(g, "channel name longer than 255 bytes");
+    if (p->nch == p->cap) {
+        p->cap = p->cap ? 2 * p->cap : 8;
+        p->ch = (gen_channel *)xrealloc(p->ch, p->cap * sizeof *p->ch);
+    }
+    c = &p->ch[p->nch++];
+    memset(c, 0, sizeof *c);
+    c->name = xstrdup(name);
+    c->raw = xstrdup(raw);
+    c->line = g->line;
+    if (strcmp(type, "half") == 0)
+        c->type = TOOL_EXR_HALF;
+    else if (strcmp(type, "float") == 0)
+        c->type = TOOL_EXR_FLOAT;
+    else if (strcmp(type, "uint") == 0)
+        c->type = TOOL_EXR_UINT;
+    else
+        die_manifest(g, "unknown channel type '%s' (half, float or uint)", type);
+    c->xs = c->ys = 1;
+    t = next_token(s);
+    if (t != NULL) {
+        c->xs = (int)parse_int(g, "XS", t, 1, 1 << 16);
+        c->ys = (int)parse_int(g, "YS", next_token(s), 1, 1 << 16);
+    }
+    no_more(g, s, "channel");
+}
+
+static const struct {
+    const char *kw;
+    directive_fn fn;
+} directives[] = {
+    {"size", d_size}, {"origin", d_origin}, {"display", d_display}, {"compression", d_compression},
+    {"tiles", d_tiles}, {"lineorder", d_lineorder}, {"attr-string", d_attr_string},
+    {"attr-chromaticities", d_attr_chromaticities}, {"deep", d_deep}, {"channel", d_channel},
+};
+
 static void parse_line(gen_ctx *g, char *line)
 {
     char *s = line, *kw;
     gen_part *p;
-    size_t n = strlen(line);
+    size_t i, n = strlen(line);
     while (n > 0 && (line[n - 1] == '\n' || line[n - 1] == '\r'))
         line[--n] = '\0';
     kw = next_token(&s);
     if (kw == NULL || kw[0] == '#')
         return;
     if (strcmp(kw, "part") == 0) {
-        char *name = next_token(&s);
-        size_t i;
-        no_more(g, &s, "part NAME");
-        if (g->nparts == g->cap) {
-            g->cap = g->cap ? 2 * g->cap : 4;
-            g->parts = (gen_part *)xrealloc(g->parts, g->cap * sizeof *g->parts);
-        }
-        p = &g->parts[g->nparts++];
-        memset(p, 0, sizeof *p);
-        p->line = g->line;
-        p->comp = 3;
-        if (name != NULL) {
-            for (i = 0; i + 1 < g->nparts; i++)
-                if (g->parts[i].name && strcmp(g->parts[i].name, name) == 0)
-                    die_manifest(g, "duplicate part name '%s'", name);
-            p->name = xstrdup(name);
-        }
+        start_part(g, &s);
         return;
     }
-    p = cur_part(g, kw);
-    if (strcmp(kw, "size") == 0) {
-        once(g, &p->has_size, kw);
-        p->w = (uint32_t)parse_int(g, "width", next_token(&s), 1, INT32_MAX);
-        p->h = (uint32_t)parse_int(g, "height", next_token(&s), 1, INT32_MAX);
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "origin") == 0) {
-        once(g, &p->has_origin, kw);
-        p->x0 = (int32_t)parse_int(g, "XMIN", next_token(&s), INT32_MIN / 2, INT32_MAX / 2);
-        p->y0 = (int32_t)parse_int(g, "YMIN", next_token(&s), INT32_MIN / 2, INT32_MAX / 2);
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "display") == 0) {
-        static const char *const what[4] = {"XMIN", "YMIN", "XMAX", "YMAX"};
-        int i;
-        once(g, &p->has_display, kw);
-        for (i = 0; i < 4; i++)
-            p->d[i] = (int32_t)parse_int(g, what[i], next_token(&s), INT32_MIN / 2, INT32_MAX / 2);
-        if (p->d[2] < p->d[0] || p->d[3] < p->d[1])
-            die_manifest(g, "empty display window (XMAX < XMIN or YMAX < YMIN)");
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "compression") == 0) {
-        char *t = next_token(&s);
-        int i;
-        once(g, &p->has_comp, kw);
-        if (t == NULL)
-            die_manifest(g, "missing compression name");
-        for (i = 0; i < 10; i++)
-            if (strcmp(t, comp_names[i]) == 0)
-                break;
-        if (i == 10)
-            die_manifest(g, "unknown compression '%s' (none rle zips zip piz pxr24 b44 b44a dwaa dwab)", t);
-        p->comp = i;
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "tiles") == 0) {
-        once(g, &p->has_tiles, kw);
-        p->tw = (uint32_t)parse_int(g, "tile width", next_token(&s), 1, INT32_MAX);
-        p->th = (uint32_t)parse_int(g, "tile height", next_token(&s), 1, INT32_MAX);
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "lineorder") == 0) {
-        char *t = next_token(&s);
-        once(g, &p->has_order, kw);
-        if (t != NULL && strcmp(t, "increasing") == 0)
-            p->decreasing = 0;
-        else if (t != NULL && strcmp(t, "decreasing") == 0)
-            p->decreasing = 1;
-        else
-            die_manifest(g, "bad line order '%s' (increasing or decreasing)", t ? t : "");
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "attr-string") == 0) {
-        char *name = next_token(&s);
-        if (name == NULL)
-            die_manifest(g, "missing attribute name");
-        if (strcmp(name, "polarisationHandedness") != 0)
-            die_manifest(g, "unsupported string attribute '%s' (only polarisationHandedness)", name);
-        once(g, &p->has_hand, "attr-string polarisationHandedness");
-        while (*s == ' ' || *s == '\t')
-            s++;
-        p->hand = xstrdup(s); /* the rest of the line, verbatim */
-    } else if (strcmp(kw, "attr-chromaticities") == 0) {
-        int i;
-        once(g, &p->has_chroma, kw);
-        for (i = 0; i < 8; i++) {
-            char *t = next_token(&s), *end;
-            double v;
-            if (t == NULL)
-                die_manifest(g, "attr-chromaticities needs 8 numbers (RX RY GX GY BX BY WX WY)");
-            errno = 0;
-            v = strtod(t, &end);
-            if (errno != 0 || end == t || *end != '\0' || !isfinite(v))
-                die_manifest(g, "bad chromaticity '%s'", t);
-            p->chroma[i] = (float)v;
+    p = cur_part(g, kw); /* before the name is checked: "'foo' before the first 'part'" */
+    for (i = 0; i < sizeof directives / sizeof directives[0]; i++)
+        if (strcmp(kw, directives[i].kw) == 0) {
+            directives[i].fn(g, p, kw, &s);
+            return;
         }
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "deep") == 0) {
-        once(g, &p->deep, kw);
-        no_more(g, &s, kw);
-    } else if (strcmp(kw, "channel") == 0) {
-        char *name = next_token(&s), *type = next_token(&s), *raw = next_token(&s), *t;
-        gen_channel *c;
-        size_t i;
-        if (name == NULL || type == NULL || raw == NULL)
-            die_manifest(g, "usage: channel NAME half|float|uint RAWFILE [XS YS]");
-        for (i = 0; i < p->nch; i++)
-            if (strcmp(p->ch[i].name, name) == 0)
-                die_manifest(g, "duplicate channel '%s'", name);
-        if (strlen(name) > 255)
-            die_manifest(g, "channel name longer than 255 bytes");
-        if (p->nch == p->cap) {
-            p->cap = p->cap ? 2 * p->cap : 8;
-            p->ch = (gen_channel *)xrealloc(p->ch, p->cap * sizeof *p->ch);
-        }
-        c = &p->ch[p->nch++];
-        memset(c, 0, sizeof *c);
-        c->name = xstrdup(name);
-        c->raw = xstrdup(raw);
-        c->line = g->line;
-        if (strcmp(type, "half") == 0)
-            c->type = TOOL_EXR_HALF;
-        else if (strcmp(type, "float") == 0)
-            c->type = TOOL_EXR_FLOAT;
-        else if (strcmp(type, "uint") == 0)
-            c->type = TOOL_EXR_UINT;
-        else
-            die_manifest(g, "unknown channel type '%s' (half, float or uint)", type);
-        c->xs = c->ys = 1;
-        t = next_token(&s);
-        if (t != NULL) {
-            c->xs = (int)parse_int(g, "XS", t, 1, 1 << 16);
-            c->ys = (int)parse_int(g, "YS", next_token(&s), 1, 1 << 16);
-        }
-        no_more(g, &s, "channel");
-    } else {
-        die_manifest(g, "unknown directive '%s'", kw);
-    }
+    die_manifest(g, "unknown directive '%s'", kw);
 }
 
 /* Reads the raw file of channel c of part p (after the whole manifest is parsed). */
@@ -354,19 +410,13 @@ static void load_raw(gen_ctx *g, const char *dir, const gen_part *p, gen_channel
     free(path);
 }
 
-int main(int argc, char **argv)
-{
-    const char *manifest = NULL, *out = NULL;
-    gen_ctx g;
-    FILE *f;
-    char *dir, *slash, *line = NULL;
-    size_t linecap = 0, i, c;
-    tool_exr_part *parts;
-    tool_exr_channel **chans;
-    char err[512];
-    int a;
+/* ---- main, step by step ----------------------------------------------------------------------- */
 
-    tool_set_program("exrgen");
+/* The command line. Returns -1 to go on with *manifest and *out set, else the exit status (after
+ * --help, --version or the usage error). */
+static int parse_args(int argc, char **argv, const char **manifest, const char **out)
+{
+    int a;
     for (a = 1; a < argc; a++) {
         if (strcmp(argv[a], "--help") == 0 || strcmp(argv[a], "-h") == 0) {
             fputs(usage_text, stdout);
@@ -375,38 +425,46 @@ int main(int argc, char **argv)
             printf("exrgen %s\n", EXRGEN_VERSION);
             return EXIT_OK;
         } else if (strcmp(argv[a], "-o") == 0) {
-            if (a + 1 >= argc || out != NULL) {
+            if (a + 1 >= argc || *out != NULL) {
                 fprintf(stderr, "exrgen: -o needs one output path\n%s", usage_text);
                 return EXIT_USAGE;
             }
-            out = argv[++a];
+            *out = argv[++a];
         } else if (argv[a][0] == '-' && argv[a][1] != '\0') {
             fprintf(stderr, "exrgen: unknown option '%s'\n%s", argv[a], usage_text);
             return EXIT_USAGE;
-        } else if (manifest == NULL) {
-            manifest = argv[a];
+        } else if (*manifest == NULL) {
+            *manifest = argv[a];
         } else {
             fprintf(stderr, "exrgen: more than one manifest given\n%s", usage_text);
             return EXIT_USAGE;
         }
     }
-    if (manifest == NULL || out == NULL || out[0] == '\0') {
+    if (*manifest == NULL || *out == NULL || (*out)[0] == '\0') {
         fprintf(stderr, "exrgen: need MANIFEST and -o OUT.exr\n%s", usage_text);
         return EXIT_USAGE;
     }
+    return -1;
+}
 
-    memset(&g, 0, sizeof g);
-    g.file = manifest;
+/* Every line of the manifest into g (a bad line exits through die_manifest). 0 or EXIT_MANIFEST. */
+static int read_manifest(gen_ctx *g, const char *manifest)
+{
+    FILE *f;
+    char *line = NULL;
+    size_t linecap = 0;
+    memset(g, 0, sizeof *g);
+    g->file = manifest;
     f = fopen(manifest, "r");
     if (f == NULL) {
         fprintf(stderr, "exrgen: %s: cannot open: %s\n", manifest, strerror(errno));
         return EXIT_MANIFEST;
     }
     while (getline(&line, &linecap, f) >= 0) {
-        g.line++;
+        g->line++;
         if (strlen(line) == 0)
             continue;
-        parse_line(&g, line);
+        parse_line(g, line);
     }
     if (ferror(f)) {
         fprintf(stderr, "exrgen: %s: read error\n", manifest);
@@ -414,82 +472,99 @@ int main(int argc, char **argv)
     }
     fclose(f);
     free(line);
-    g.line++;
-    if (g.nparts == 0)
-        die_manifest(&g, "no 'part' directive (the manifest describes no image)");
+    g->line++;
+    if (g->nparts == 0)
+        die_manifest(g, "no 'part' directive (the manifest describes no image)");
+    return 0;
+}
 
-    dir = xstrdup(manifest);
-    slash = strrchr(dir, '/');
+/* The manifest's folder ("" for a bare name; "/" for a file in the root): raw files are relative to it. */
+static char *manifest_dir(const char *manifest)
+{
+    char *dir = xstrdup(manifest), *slash = strrchr(dir, '/');
     if (slash != NULL)
         slash[slash == dir ? 1 : 0] = '\0';
     else
         dir[0] = '\0';
+    return dir;
+}
 
-    parts = (tool_exr_part *)xrealloc(NULL, g.nparts * sizeof *parts);
-    chans = (tool_exr_channel **)xrealloc(NULL, g.nparts * sizeof *chans);
-    for (i = 0; i < g.nparts; i++) {
-        gen_part *p = &g.parts[i];
-        tool_exr_part *q = &parts[i];
-        g.line = p->line;
-        if (!p->has_size)
-            die_manifest(&g, "part %s has no 'size W H'", p->name ? p->name : "(unnamed)");
-        if (p->nch == 0)
-            die_manifest(&g, "part %s has no channel", p->name ? p->name : "(unnamed)");
-        if (g.nparts > 1 && p->name == NULL)
-            die_manifest(&g, "a file with several parts needs a NAME on every 'part'");
-        if (p->deep && p->has_tiles)
-            die_manifest(&g, "deep tiled parts are not supported");
-        chans[i] = (tool_exr_channel *)xrealloc(NULL, p->nch * sizeof **chans);
-        for (c = 0; c < p->nch; c++) {
-            gen_channel *gc = &p->ch[c];
-            load_raw(&g, dir, p, gc);
-            if ((gc->xs != 1 || gc->ys != 1) && (p->has_tiles || p->deep))
-                die_manifest(&g, "channel %s: subsampling needs a flat scanline part", gc->name);
-            if (gc->xs != 1 || gc->ys != 1) {
-                if (p->x0 % gc->xs != 0 || p->y0 % gc->ys != 0)
-                    die_manifest(&g, "channel %s: origin must be a multiple of the sampling", gc->name);
-            }
-            if (gc->type == TOOL_EXR_UINT) {
-                size_t k, n = (size_t)(p->w / (uint32_t)gc->xs) * (p->h / (uint32_t)gc->ys);
-                for (k = 0; k < n; k++) {
-                    double v = gc->data[k];
-                    if (!(v >= 0.0 && v <= 4294967295.0) || v != floor(v))
-                        die_manifest(&g, "channel %s: value %.17g (index %zu) is not an integer in [0, 2^32-1]",
-                                     gc->name, v, k);
-                }
-            }
-            chans[i][c].name = gc->name;
-            chans[i][c].data = gc->data;
-            chans[i][c].data_f32 = NULL;
-            chans[i][c].pixel_type = gc->type;
-            chans[i][c].x_sampling = gc->xs;
-            chans[i][c].y_sampling = gc->ys;
-        }
-        memset(q, 0, sizeof *q);
-        q->name = p->name;
-        q->width = p->w;
-        q->height = p->h;
-        q->x_min = p->x0;
-        q->y_min = p->y0;
-        q->has_display = p->has_display;
-        q->disp_x_min = p->d[0];
-        q->disp_y_min = p->d[1];
-        q->disp_x_max = p->d[2];
-        q->disp_y_max = p->d[3];
-        q->compression = p->comp;
-        q->tiled = p->has_tiles;
-        q->tile_w = p->tw;
-        q->tile_h = p->th;
-        q->decreasing_y = p->decreasing;
-        q->handedness = p->hand;
-        q->chromaticities = p->has_chroma ? p->chroma : NULL;
-        q->deep = p->deep;
-        q->channel_count = p->nch;
-        q->channels = chans[i];
+/* What a part must have once the whole manifest is read (errors name the part's line). */
+static void check_part(gen_ctx *g, const gen_part *p)
+{
+    g->line = p->line;
+    if (!p->has_size)
+        die_manifest(g, "part %s has no 'size W H'", p->name ? p->name : "(unnamed)");
+    if (p->nch == 0)
+        die_manifest(g, "part %s has no channel", p->name ? p->name : "(unnamed)");
+    if (g->nparts > 1 && p->name == NULL)
+        die_manifest(g, "a file with several parts needs a NAME on every 'part'");
+    if (p->deep && p->has_tiles)
+        die_manifest(g, "deep tiled parts are not supported");
+}
+
+/* The raw values of one channel, checked against the part: sampling and uint range. */
+static void load_channel(gen_ctx *g, const char *dir, const gen_part *p, gen_channel *gc)
+{
+    load_raw(g, dir, p, gc);
+    if ((gc->xs != 1 || gc->ys != 1) && (p->has_tiles || p->deep))
+        die_manifest(g, "channel %s: subsampling needs a flat scanline part", gc->name);
+    if (gc->xs != 1 || gc->ys != 1) {
+        if (p->x0 % gc->xs != 0 || p->y0 % gc->ys != 0)
+            die_manifest(g, "channel %s: origin must be a multiple of the sampling", gc->name);
     }
-    a = tool_exr_write(out, parts, g.nparts, err, sizeof err);
-    for (i = 0; i < g.nparts; i++) {
-        gen_part *p = &g.parts[i];
+    if (gc->type == TOOL_EXR_UINT) {
+        size_t k, n = (size_t)(p->w / (uint32_t)gc->xs) * (p->h / (uint32_t)gc->ys);
+        for (k = 0; k < n; k++) {
+            double v = gc->data[k];
+            if (!(v >= 0.0 && v <= 4294967295.0) || v != floor(v))
+                die_manifest(g, "channel %s: value %.17g (index %zu) is not an integer in [0, 2^32-1]",
+                             gc->name, v, k);
+        }
+    }
+}
+
+/* The writer's description of a part (tool_exrwrite.h) and of its channels (ch: p->nch entries). */
+static void describe_part(tool_exr_part *q, const gen_part *p, tool_exr_channel *ch)
+{
+    size_t c;
+    for (c = 0; c < p->nch; c++) {
+        const gen_channel *gc = &p->ch[c];
+        ch[c].name = gc->name;
+        ch[c].data = gc->data;
+        ch[c].data_f32 = NULL;
+        ch[c].pixel_type = gc->type;
+        ch[c].x_sampling = gc->xs;
+        ch[c].y_sampling = gc->ys;
+    }
+    memset(q, 0, sizeof *q);
+    q->name = p->name;
+    q->width = p->w;
+    q->height = p->h;
+    q->x_min = p->x0;
+    q->y_min = p->y0;
+    q->has_display = p->has_display;
+    q->disp_x_min = p->d[0];
+    q->disp_y_min = p->d[1];
+    q->disp_x_max = p->d[2];
+    q->disp_y_max = p->d[3];
+    q->compression = p->comp;
+    q->tiled = p->has_tiles;
+    q->tile_w = p->tw;
+    q->tile_h = p->th;
+    q->decreasing_y = p->decreasing;
+    q->handedness = p->hand;
+    q->chromaticities = p->has_chroma ? p->chroma : NULL;
+    q->deep = p->deep;
+    q->channel_count = p->nch;
+    q->channels = ch;
+}
+
+static void free_manifest(gen_ctx *g, tool_exr_channel **chans)
+{
+    size_t i, c;
+    for (i = 0; i < g->nparts; i++) {
+        gen_part *p = &g->parts[i];
         for (c = 0; c < p->nch; c++) {
             free(p->ch[c].name);
             free(p->ch[c].raw);
@@ -500,11 +575,43 @@ int main(int argc, char **argv)
         free(p->hand);
         free(chans[i]);
     }
-    free(g.parts);
+    free(g->parts);
     free(chans);
+}
+
+int main(int argc, char **argv)
+{
+    const char *manifest = NULL, *out = NULL;
+    gen_ctx g;
+    char *dir, err[512];
+    size_t i, c;
+    tool_exr_part *parts;
+    tool_exr_channel **chans;
+    int st;
+
+    tool_set_program("exrgen");
+    st = parse_args(argc, argv, &manifest, &out);
+    if (st >= 0)
+        return st;
+    st = read_manifest(&g, manifest);
+    if (st)
+        return st;
+    dir = manifest_dir(manifest);
+    parts = (tool_exr_part *)xrealloc(NULL, g.nparts * sizeof *parts);
+    chans = (tool_exr_channel **)xrealloc(NULL, g.nparts * sizeof *chans);
+    for (i = 0; i < g.nparts; i++) { /* part by part: its checks, then its raw files */
+        gen_part *p = &g.parts[i];
+        check_part(&g, p);
+        chans[i] = (tool_exr_channel *)xrealloc(NULL, p->nch * sizeof **chans);
+        for (c = 0; c < p->nch; c++)
+            load_channel(&g, dir, p, &p->ch[c]);
+        describe_part(&parts[i], p, chans[i]);
+    }
+    st = tool_exr_write(out, parts, g.nparts, err, sizeof err);
+    free_manifest(&g, chans);
     free(parts);
     free(dir);
-    if (a != 0) {
+    if (st != 0) {
         tool_error(out, "%s", err);
         return EXIT_WRITE;
     }
