@@ -1,6 +1,7 @@
 # tests/make/make.mk - checks of the build itself, and the instrumented builds.
 #   check-build (area `build` of `make check`): the fragment list and the header dependencies, by dry
-#     runs of make (tests/make/check_build.py; nothing is compiled, ~2 s CPU).
+#     runs of make, and the size limits of the C code (tests/make/check_build.py, c_sizes.py; nothing
+#     is compiled, ~2 s CPU).
 #   tsan: polvis-c built with ThreadSanitizer in build/tsan, the threaded stream run (tests/make/tsan.sh).
 #   coverage: everything built with --coverage in build/coverage, the unit and CLI suites run there,
 #     line coverage of libpolvis, polvis-c (cli/) and tools/common printed (tests/make/coverage.py, gcov).
@@ -11,7 +12,7 @@ CHECK_AREAS += build
 .PHONY: check-build tsan coverage
 
 # Built first, so that the dry runs see an up-to-date tree.
-check-build: all unit-tests ## the fragment list and the header dependencies (area build; TEST=pattern)
+check-build: all unit-tests ## the fragment list, the header dependencies, the C size limits (area build; TEST=pattern)
 	@mkdir -p $(CHECK_DIR)
 	@$(PYTHON) tests/make/check_build.py --make '$(MAKE)' --build '$(BUILD)' --fragments '$(EARLY_FRAGMENTS) $(FRAGMENTS)' \
 	    --summary $(CHECK_DIR)/build.sum $(if $(TEST),-k '$(TEST)')
