@@ -1109,6 +1109,71 @@ def t_handedness(c):
     outdir_clean(d)
 
 
+def man_text():
+    """cli/polvis-c.1 as plain words: roff requests (.B, .BR, ...) and font escapes dropped, \\- as -, one
+    space between words (so that a check does not depend on where the source breaks its lines)."""
+    words = []
+    with open(os.path.join(ROOT, "cli", "polvis-c.1")) as f:
+        for line in f:
+            line = line.rstrip("\n")
+            if line.startswith((".\\\"", "'\\\"")):
+                continue
+            if line.startswith("."):  # .B a b: words; .BR a b: alternating fonts, no space between
+                req, _, rest = line[1:].partition(" ")
+                args = [q or w for q, w in re.findall(r'"([^"]*)"|(\S+)', rest)]
+                line = ("" if req in ("BR", "BI", "IR", "RB", "IB", "RI") else " ").join(args)
+            words.append(re.sub(r"\\f[BIRP]", "", line).replace("\\-", "-").replace("\\(em", "-"))
+    return " ".join(" ".join(words).split())
+
+
+@test("part-and-handedness-as-documented")
+def t_part_handedness_documented(c):
+    """The --part and --handedness rules of spec Appendix D.2, in polvis-c(1) and in what polvis-c does:
+    an index if strtoull converts the whole value and it does not start with + or -, else a name; an
+    all-digit name only by its index; --part twice is a usage error; --handedness exactly left|right, the
+    last one given applies, and with it the attribute is not read."""
+    man = man_text()
+    for words in ("strtoull(3) (base 10) converts as a whole is a part index counted from 0",
+                  "(+1, -1, p1 are names)", "whose name is all digits can therefore be selected only by its index",
+                  "An index out of range or an unknown name is an input error (status 2)",
+                  "it does not depend on --layer", "Giving --part twice is a usage error",
+                  "The value must be exactly left or right", "anything else is a usage error (status 1)",
+                  "the attribute is not read at all", "the last one applies"):
+        check(words in man, "polvis-c.1 does not say %r (spec D.2)" % words)
+    out, _ = c.pv_ok("--help")
+    for words in (b"read part N (from 0) or the part named NAME", b"attribute (the last one applies)"):
+        check(words in out, "--help does not say %r" % words.decode())
+    w, h = 4, 3
+    exr = c.exr("parts-d2", [
+        {"name": "first", "w": w, "h": h, "channels": mono_channels(w, h, ramp(w, h))},
+        {"name": "7", "w": w, "h": h, "channels": mono_channels(w, h, ramp_b(w, h))},
+        {"name": "+1", "w": w, "h": h, "handedness": "Left", "channels": mono_channels(w, h, ramp_b(w, h))}])
+    expect_image(render(c, exr, "--mode", "dop", "--part", "01"), w, h, ramp_b(w, h), "float")  # index 1
+    expect_image(render(c, exr, "--mode", "dop", "--part", "first"), w, h, ramp(w, h), "float")
+    d = c.newdir("d2")
+    rc, _, err = c.pv("--mode", "dop", "--part", "7", exr, "-o", os.path.join(d, "x.png"))
+    check(rc == 2, "--part 7 (a name of digits, 3 parts): exit %d, want 2 (%s)" % (rc, err.strip()))
+    rc, _, err = c.pv("--mode", "dop", "--part", "0", "--part", "0", exr, "-o", os.path.join(d, "x.png"))
+    check(rc == 1, "--part twice: exit %d, want 1 (%s)" % (rc, err.strip()))
+    # '+1' is a name: the part whose attribute is 'Left' (bad), read only without --handedness
+    rc, _, err = c.pv("--mode", "dop", "--part", "+1", exr, "-o", os.path.join(d, "x.png"))
+    check(rc == 2 and "Left" in err, "--part +1 (attribute 'Left'): exit %d, want 2 (%s)" % (rc, err.strip()))
+    outdir_clean(d)
+    expect_image(render(c, exr, "--mode", "dop", "--part", "+1", "--handedness", "right"), w, h, ramp_b(w, h),
+                 "float")
+    rc_vec = lambda x, y: (1.0, 0.0, 0.0, 0.5)  # noqa: E731  S3 > 0: right circular unless flipped
+    plain = c.exr("hand-none", [{"w": 2, "h": 1, "channels": mono_channels(2, 1, rc_vec)}])
+    blue, yellow = (0, 0, 188), (188, 188, 0)
+    px_check(render(c, plain, "--mode", "chirality", "--handedness", "right", "--handedness", "left"), 0, 0, yellow,
+             what="--handedness right then left")
+    px_check(render(c, plain, "--mode", "chirality", "--handedness=left", "--handedness=right"), 0, 0, blue,
+             what="--handedness=left then =right")
+    for bad in ("Left", "RIGHT", ""):
+        rc, _, err = c.pv("--mode", "chirality", "--handedness", bad, plain, "-o", os.path.join(d, "x.png"))
+        check(rc == 1, "--handedness %r: exit %d, want 1" % (bad, rc))
+    outdir_clean(d)
+
+
 # ---- polvis-c: the spec's worked examples ---------------------------------------------------------------
 
 def exposure_for(row, s0):
