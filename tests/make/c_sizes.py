@@ -17,7 +17,7 @@ What is measured (the .c, .h and .cpp files of the tree outside tests/, third_pa
 * a file's length is its number of lines.
 Left out of the file limit (their functions are still measured):
 * generated files: those whose first 12 lines say "do not edit" (libpolvis/polvis_cie.c, ...);
-* ALLOWED_FILES below, each with its reason.
+* ALLOWED_FILES below, each with its reason: the public header polvis.h.
 """
 
 import argparse
@@ -33,9 +33,11 @@ SKIP_DIRS = ("tests/", "third_party/", "build/")
 SUFFIXES = (".c", ".h", ".cpp")
 GENERATED_MARK = re.compile(r"do not edit", re.I)
 # Files allowed above the file limit, and why.
+_PUBLIC_HEADER_WHY = ("the public header: one file that users include, its declarations documented in place "
+                      "(668 lines when the limit was set)")
 ALLOWED_FILES = {
-    "libpolvis/polvis.h": "the public header: one file that users include, its declarations documented "
-                          "in place (668 lines when the limit was set)",
+    "libpolvis/polvis.h": _PUBLIC_HEADER_WHY,
+    "include/polvis.h": _PUBLIC_HEADER_WHY,  # its place once it moves out of libpolvis/ (issue 9)
 }
 
 
