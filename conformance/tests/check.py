@@ -149,7 +149,7 @@ def main(argv):
     indep = "%s %s" % (shlex.quote(a.venv_python), shlex.quote(os.path.join(CONF, "adapters", "independent.py")))
     # one run per case: each case costs one interpreter start (numpy, openexr)
     opts = ("--exposure {exposure} --channel {channel} --band {band} --layer {layer} --part {part} "
-            "{input} --outdir {outdir} --outputs {outputs}")
+            "{input} --outdir {outdir} --outputs {outputs} {camera}")
     passed = failed = 0
     # 1-2: self-tests and corpus check
     for title, argv_ in () if a.test else (("runner self-tests", [py, os.path.join(HERE, "selftest.py")]),
@@ -184,7 +184,7 @@ def main(argv):
     # 3-4: the two implementations that must pass everything
     for title, tool, rep, sel in (
             ("reference CLI over %s" % cli_where,
-             "%s {mode} {overlay} {exposure} {reduction} {input} {output} --layer {layer} --part {part}"
+             "%s {mode} {overlay} {exposure} {reduction} {input} {output} --layer {layer} --part {part} {camera}"
              % shlex.quote(os.path.join(CONF, "adapters", "polvis-c")), "report-polvis-c", cli_selection),
             ("independent.py over %s" % where, "%s %s" % (indep, opts), "report-independent", selection),
             ("the Python binding (polvis.__main__, one start per case) over %s" % binding_where,
@@ -200,10 +200,12 @@ def main(argv):
             continue
         passed += p
         failed += f + (1 if rc != 0 and f == 0 else 0)
-    # 4b (spec 1.1): the level ext (filter images, component plots) with the reference CLI and independent.py
+    # 4b (spec 1.1): the level ext (filter images, component plots, spreads, glyphs, camera input and
+    # per-channel sheets) with the reference CLI, independent.py and the Python binding: every capability
+    # of spec 13.5 (no --without)
     for title, tool, rep in (() if a.test else (
             ("reference CLI over level ext (spec 1.1)",
-             "%s {mode} {overlay} {exposure} {reduction} {input} {output} --layer {layer} --part {part}"
+             "%s {mode} {overlay} {exposure} {reduction} {input} {output} --layer {layer} --part {part} {camera}"
              % shlex.quote(os.path.join(CONF, "adapters", "polvis-c")), "report-polvis-c-ext"),
             ("independent.py over level ext (spec 1.1)", "%s %s" % (indep, opts), "report-independent-ext"),
             ("the Python binding over level ext (spec 1.1)",
