@@ -163,4 +163,4 @@ check-js: ## run the JavaScript package's tests (Node); writes build/check/js.su
 .PHONY: conformance-js
 conformance-js: $(JS_WASM) ## run conformance/run --level full with the JS adapter (one run per case)
 	conformance/run --level $(or $(LEVEL),full) --tool 'conformance/adapters/polvis-js --exposure {exposure} \
-	  --channel {channel} --band {band} --layer {layer} --part {part} {input} --outdir {outdir} --outputs {outputs}'
+	  --channel {channel} --band {band} --layer {layer} --part {part} {input} --outdir {outdir} --outputs {outputs} {camera}'

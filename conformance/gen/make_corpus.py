@@ -1650,7 +1650,7 @@ def camera_meta(cid, tests, args, inputs, outs, hashes):
     """case.json of a camera case (spec E.11, 13.5): the runner's format, with inputs and camera options."""
     return {"id": cid, "spec": "1.1", "tests": tests, "level": "ext", "requires": ["camera"],
             "inputs": list(inputs), "camera": list(args),
-            "parameters": {"exposure": 1.0, "exposure_rule": "explicit"}, "tolerance": TOLERANCE,
+            "parameters": {"exposure": 1.0, "exposure_rule": "explicit", "reduction": "mean"}, "tolerance": TOLERANCE,
             "outputs": [{"mode": m, "overlay": o, "expected": "%s-%s.png" % (m, o)} for m, o in outs],
             "sha256": dict(sorted(hashes.items())), "generator": CAMERA_GENERATOR}
 

@@ -230,3 +230,25 @@ export interface ExrImage extends ChannelSet {
 
 export function openExr(bytes: Uint8Array | ArrayBuffer,
                         options?: LayoutOptions & { part?: number | string; maxPixels?: number }): ExrImage;
+
+/** Camera input (spec 1.1, Appendix E). */
+export type Mosaic = 'sony-mono' | 'sony-rgb';
+export const MOSAICS: readonly Mosaic[];
+export interface CameraExposure { width: number; height: number; depth: 8 | 16; codes: Uint8Array | Uint16Array }
+export interface CameraOptions {
+  /** a raw mosaic (one exposure), E.1-E.5 */
+  mosaic?: Mosaic;
+  /** a polariser stack: the angles (degrees, the frame of 2.2) of the exposures, E.6 */
+  angles?: number[];
+  /** further exposures behind a quarter-wave retarder at these polariser angles (E.6a): S3 is solved */
+  qwp?: number[];
+  exposures: CameraExposure[];
+  /** significant bits (default: the depth) */
+  bits?: number;
+  /** black level in codes (default 0) */
+  black?: number;
+}
+/** The recovered Stokes image of E.7: reduce(values, {width, height, layout: names}). */
+export function cameraStokes(options: CameraOptions): {
+  width: number; height: number; names: string[]; values: Float32Array; saturated: number;
+};

@@ -1,8 +1,9 @@
 // polvis/png - a minimal PNG writer for Node (8-bit RGB or RGBA, non-interlaced, filter 0, zlib from
-// node:zlib). Browsers have canvas.toBlob() instead. Used by conformance/adapters/polvis-js.
+// node:zlib), and a reader of the 8- and 16-bit greyscale PNGs of camera input (spec Appendix E).
+// Browsers have canvas.toBlob() instead. Used by conformance/adapters/polvis-js.
 //
 // SPDX-License-Identifier: MIT
-import { deflateSync } from 'node:zlib';
+import { deflateSync, inflateSync } from 'node:zlib';
 
 const CRC_TABLE = (() => {
   const t = new Uint32Array(256);
@@ -61,4 +62,67 @@ export function encodePng(pixels, width, height, { alpha = false, level = 6 } = 
   let o = 0;
   for (const p of parts) { out.set(p, o); o += p.length; }
   return out;
+}
+
+/**
+ * Decodes an 8- or 16-bit greyscale, non-interlaced PNG (a camera mosaic or exposure, spec E.1, E.3):
+ * returns {width, height, depth, codes} with codes a Uint8Array or Uint16Array, row 0 at the top, ready
+ * for cameraStokes(). Throws a RangeError naming what is refused (not a PNG, another colour type or
+ * depth, interlaced, a bad CRC or filter).
+ */
+export function decodeGrayPng(bytes) {
+  const b = bytes instanceof Uint8Array ? bytes : new Uint8Array(bytes);
+  const sig = [0x89, 0x50, 0x4e, 0x47, 0x0d, 0x0a, 0x1a, 0x0a];
+  if (b.length < 8 || sig.some((v, i) => b[i] !== v)) throw new RangeError('not a PNG file');
+  const v = new DataView(b.buffer, b.byteOffset, b.byteLength);
+  let pos = 8, ihdr = null;
+  const idat = [];
+  while (pos + 12 <= b.length) {
+    const n = v.getUint32(pos), type = String.fromCharCode(...b.subarray(pos + 4, pos + 8));
+    if (pos + 12 + n > b.length) throw new RangeError('corrupt PNG (truncated chunk)');
+    const crc = (crc32(b.subarray(pos + 4, pos + 8 + n)) ^ 0xffffffff) >>> 0;
+    if (crc !== v.getUint32(pos + 8 + n)) throw new RangeError(`corrupt PNG (bad CRC of ${type})`);
+    const body = b.subarray(pos + 8, pos + 8 + n);
+    if (type === 'IHDR') ihdr = body;
+    else if (type === 'IDAT') idat.push(body);
+    else if (type === 'IEND') break;
+    pos += 12 + n;
+  }
+  if (!ihdr || ihdr.length !== 13) throw new RangeError('corrupt PNG (no IHDR)');
+  const h = new DataView(ihdr.buffer, ihdr.byteOffset, 13);
+  const width = h.getUint32(0), height = h.getUint32(4), depth = ihdr[8], colour = ihdr[9];
+  if (colour !== 0 || (depth !== 8 && depth !== 16))
+    throw new RangeError(`not an 8- or 16-bit greyscale PNG (colour type ${colour}, depth ${depth})`);
+  if (ihdr[12] !== 0) throw new RangeError('interlaced PNG is not supported');
+  const all = new Uint8Array(idat.reduce((a, c) => a + c.length, 0));
+  let o = 0;
+  for (const c of idat) { all.set(c, o); o += c.length; }
+  let raw;
+  try { raw = inflateSync(all); } catch { throw new RangeError('corrupt PNG (bad image data)'); }
+  const bpp = depth / 8, stride = width * bpp;
+  if (raw.length < height * (stride + 1)) throw new RangeError('corrupt PNG (image data too short)');
+  const px = new Uint8Array(height * stride);
+  for (let y = 0; y < height; y++) {
+    const ft = raw[y * (stride + 1)], src = y * (stride + 1) + 1, dst = y * stride;
+    for (let i = 0; i < stride; i++) {
+      const a = i >= bpp ? px[dst + i - bpp] : 0, up = y ? px[dst - stride + i] : 0;
+      const c = y && i >= bpp ? px[dst - stride + i - bpp] : 0;
+      let p;
+      if (ft === 0) p = 0;
+      else if (ft === 1) p = a;
+      else if (ft === 2) p = up;
+      else if (ft === 3) p = (a + up) >> 1;
+      else if (ft === 4) {
+        const pa = Math.abs(up - c), pb = Math.abs(a - c), pc = Math.abs(a + up - 2 * c);
+        p = pa <= pb && pa <= pc ? a : pb <= pc ? up : c;
+      } else throw new RangeError(`corrupt PNG (filter type ${ft})`);
+      px[dst + i] = (raw[src + i] + p) & 255;
+    }
+  }
+  let codes = px;
+  if (depth === 16) {
+    codes = new Uint16Array(width * height);
+    for (let i = 0; i < codes.length; i++) codes[i] = (px[2 * i] << 8) | px[2 * i + 1];
+  }
+  return { width, height, depth, codes };
 }

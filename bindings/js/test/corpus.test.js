@@ -11,6 +11,7 @@ import { execFileSync } from 'node:child_process';
 import { tmpdir } from 'node:os';
 import path from 'node:path';
 import * as polvis from '../src/index.js';
+import { decodeGrayPng } from '../src/png.js';
 import { CORPUS, POLVIS_C, caseJson, caseInput, readPng, rgbOf, peak, havePolvisC } from './helpers.js';
 
 const ids = readdirSync(CORPUS).sort();
@@ -54,6 +55,29 @@ function cliArgs(c) {
   return a;
 }
 
+// A camera case (spec E.11): its PNG inputs and its polvis-c camera options -> cameraStokes() arguments.
+function cameraArgs(c) {
+  const a = c.camera, r = {};
+  for (let i = 0; i < a.length; i += 2) {
+    const v = a[i + 1];
+    if (a[i] === '--camera') r.mosaic = v;
+    else if (a[i] === '--angles') r.angles = v.split(',').map(Number);
+    else if (a[i] === '--qwp') r.qwp = v.split(',').map(Number);
+    else if (a[i] === '--bits') r.bits = Number(v);
+    else if (a[i] === '--black') r.black = Number(v);
+    else throw new Error(`unknown camera option ${a[i]}`);
+  }
+  return r;
+}
+
+// The reduced image of a case: its EXR, or for a camera case the recovered Stokes image of E.7.
+function reduceCase(id, c, o) {
+  if (!c.camera) return polvis.reduce(polvis.openExr(caseInput(id), { part: o.part }), o);
+  const exposures = c.inputs.map((f) => decodeGrayPng(readFileSync(path.join(CORPUS, id, f))));
+  const st = polvis.cameraStokes({ ...cameraArgs(c), exposures });
+  return polvis.reduce(st.values, { ...o, width: st.width, height: st.height, layout: st.names });
+}
+
 test('corpus: the cases are there', () => {
   assert.ok(ids.length >= 70, `${ids.length} cases`);
 });
@@ -74,8 +98,7 @@ for (const id of ids) {
   }
   test(`corpus ${id}: ${c.outputs.length} plots within 1 code of the expected PNGs`, () => {
     const o = options(c);
-    const exr = polvis.openExr(caseInput(id), { part: o.part });
-    const r = polvis.reduce(exr, o);
+    const r = reduceCase(id, c, o);
     try {
       if (c.parameters.exposure_rule === 'auto') // the k of R8 the reference chose, recorded with %.17g
         assert.equal(r.autoExposure(), c.parameters.exposure);
@@ -99,14 +122,16 @@ test('corpus: byte-identical to polvis-c --all (1.0 modes, s1..s3, intensity, po
       const c = caseJson(id);
       if (c.expect_error) continue;
       const out = path.join(dir, id);
-      execFileSync(POLVIS_C, [...cliArgs(c), '--all', path.join(CORPUS, id, 'input.exr'), '-o', out + '/']);
+      const inputs = (c.inputs ?? ['input.exr']).map((f) => path.join(CORPUS, id, f));
+      execFileSync(POLVIS_C, [...cliArgs(c), ...(c.camera ?? []), '--all', ...inputs, '-o', out + '/']);
       const o = options(c);
-      const exr = polvis.openExr(caseInput(id), { part: o.part });
-      const lossy = /^dwa/.test(exr.info.parts[exr.part].compression);
-      const r = polvis.reduce(exr, o);
+      const exr = c.camera ? null : polvis.openExr(caseInput(id), { part: o.part });
+      const lossy = !!exr && /^dwa/.test(exr.info.parts[exr.part].compression);
+      const stem = path.basename(inputs[0]).replace(/\.[^.]*$/, '');
+      const r = reduceCase(id, c, o);
       try {
         const same = (file, rgba, what) => {
-          const ref = readPng(readFileSync(path.join(out, file)));
+          const ref = readPng(readFileSync(path.join(out, file.replace(/^input\./, `${stem}.`))));
           const got = rgbOf(rgba);
           assert.ok(peak(got, ref.rgb) <= (lossy ? 1 : 0), `${id} ${what} differs from polvis-c by ${peak(got, ref.rgb)}`);
           plots++;
