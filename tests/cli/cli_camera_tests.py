@@ -1,7 +1,8 @@
 """cli_camera_tests.py - end-to-end tests of polvis-c's camera input (spec Appendix E): --camera,
 --angles, --bits, --black, --write-stokes. Registered into run_cli_tests.py by register(); Python 3
-standard library only (the polanalyser comparison runs tests/cli/polanalyser_compare.py with the
-repository's .venv when it has polanalyser, and is skipped otherwise).
+standard library only. The polanalyser comparison (spec E.9) runs in every clone against the committed
+output of polanalyser 3.0.0 (tests/data/polanalyser-ref/, `make polanalyser-ref`; test
+camera-polanalyser-frozen), and live with tests/cli/polanalyser_compare.py when .venv has polanalyser.
 
 Expected values come from the Stokes fields the mosaics are synthesised from (with the measurement
 model of spec E.6), from the same field written as an OpenEXR file and rendered by polvis-c (the
@@ -317,6 +318,91 @@ def register(m):
                           results["sony-mono"]["interior_max"] * FULL16, results["sony-rgb"]["interior_max"] * FULL16,
                           results["sony-mono"]["border_max"], results["sony-rgb"]["border_max"]))
 
+    @test("camera-polanalyser-frozen")
+    def t_polanalyser_frozen(c):
+        # spec E.9 against the committed output of polanalyser 3.0.0 (tests/data/polanalyser-ref/, made by
+        # `make polanalyser-ref`): runs in every clone, standard library only, no polanalyser, no network
+        sys.path.insert(0, m.HERE)
+        import polanalyser_ref as ref
+        path = os.path.join(m.ROOT, "tests", "data", "polanalyser-ref", ref.REF_NAME)
+        doc = ref.load(path)
+        check(doc["versions"]["polanalyser"] == "3.0.0", "the reference is of polanalyser %s" % doc["versions"]["polanalyser"])
+        check(os.path.getsize(path) < 200000, "the reference is %d bytes (keep it below 200 KB)" % os.path.getsize(path))
+        d = c.newdir("pa-frozen")
+        notes = []
+        for mosaic, colours in (("sony-mono", 1), ("sony-rgb", 3)):
+            r = doc["mosaics"][mosaic]
+            w, h = r["width"], r["height"]
+            codes = ref.raw_codes(mosaic)
+            check([v for row in codes for v in row] == r["raw"],
+                  "%s: the committed raw mosaic is not the one polanalyser_ref.py makes" % mosaic)
+            raw, out = os.path.join(d, mosaic + ".png"), os.path.join(d, mosaic + ".exr")
+            write_gray_png(raw, w, h, codes)
+            c.pv_ok("--camera", mosaic, raw, "--write-stokes", out)
+            ch = dump_stokes(c, out)["channels"]
+            pa_s = r["stokes"]  # H x W x 3 (mono) or H x W x 3 colours (B, G, R) x 3
+
+            def theirs(x, y, colour, k):
+                return pa_s[(y * w + x) * 3 + k] if colours == 1 else pa_s[((y * w + x) * 3 + colour) * 3 + k]
+
+            def mine(x, y, colour, k):
+                return ch["S%d" % k + ("" if colours == 1 else "." + "RGB"[colour])]["values"][y * w + x]
+            b = 1 if colours == 1 else 3
+            inner = whole = bgr_gap = 0.0
+            for y in range(h):
+                for x in range(w):
+                    for col in range(colours):
+                        for k in range(3):
+                            # 5. polanalyser's colour planes are B, G, R: its plane 2 - c is polvis's colour c
+                            dd = abs(mine(x, y, col, k) - theirs(x, y, 2 - col if colours == 3 else 0, k))
+                            whole = max(whole, dd)
+                            if b <= x < w - b and b <= y < h - b:
+                                inner = max(inner, dd)
+                                if colours == 3 and col != 1:
+                                    bgr_gap = max(bgr_gap, abs(mine(x, y, col, k) - theirs(x, y, col, k)))
+            # 3. rounding: inside the border |dS| <= 1/(2^N - 1) (mono), 2/(2^N - 1) (rgb); binary32 adds < 2e-7
+            lim = (1.0 if colours == 1 else 2.0) / FULL16 + 2e-7
+            check(inner <= lim, "%s: interior |dS| %.3g > %.3g against the frozen polanalyser" % (mosaic, inner, lim))
+            # 4. the border differs (OpenCV's Bayer border)
+            check(whole > lim, "%s: the border is documented to differ from polanalyser's, but does not" % mosaic)
+            if colours == 3:
+                check(bgr_gap > 10 * lim, "%s: reading polanalyser's planes as R, G, B fits as well as B, G, R" % mosaic)
+            # 3. polanalyser's planes are its integer type: the E-4 values rounded (mono, interior)
+            if colours == 1:
+                planes = r["planes"]
+                worst = 0.0
+                for y in range(1, h - 1):
+                    for x in range(1, w - 1):
+                        for ai, t in enumerate((0, 45, 90, 135)):
+                            sw = sv = 0.0
+                            for dy in (-1, 0, 1):
+                                for dx in (-1, 0, 1):
+                                    if SENSOR[(y + dy) & 1][(x + dx) & 1] == t:
+                                        wt = (2 - abs(dx)) * (2 - abs(dy))
+                                        sw += wt
+                                        sv += wt * codes[y + dy][x + dx]
+                            own = codes[y][x] if SENSOR[y & 1][x & 1] == t else sv / sw
+                            worst = max(worst, abs(planes[(y * w + x) * 4 + ai] - own))
+                check(worst <= 0.5 + 1e-9, "%s: polanalyser's planes are %.3g codes from (E-4), more than its rounding"
+                      % (mosaic, worst))
+            # 6. AoLP_polanalyser = psi mod 180 degrees, psi = 1/2 atan2(S2, S1) in (-90, 90] (polanalyser's own S)
+            dev = 0.0
+            for p in range(w * h):
+                for col in range(colours):
+                    s1, s2 = (pa_s[3 * p + 1], pa_s[3 * p + 2]) if colours == 1 else \
+                        (pa_s[(3 * p + col) * 3 + 1], pa_s[(3 * p + col) * 3 + 2])
+                    s0 = pa_s[3 * p] if colours == 1 else pa_s[(3 * p + col) * 3]
+                    if math.hypot(s1, s2) <= 0.05 * s0:
+                        continue
+                    psi = math.degrees(0.5 * math.atan2(s2, s1))
+                    psi = psi + 180.0 if psi <= -90.0 else psi
+                    a = math.degrees(r["aolp"][p if colours == 1 else 3 * p + col])
+                    e = abs(a - psi % 180.0)
+                    dev = max(dev, min(e, 180.0 - e))
+            check(dev <= 1e-9, "%s: AoLP relation off by %.3g degrees" % (mosaic, dev))
+            notes.append("%s interior %.2f codes, border %.3g" % (mosaic, inner * FULL16, whole))
+        c.notes.append("frozen polanalyser 3.0.0: " + "; ".join(notes))
+
     @test("camera-worked-examples-up-to-date")
     def t_worked(c):
         rc, out, err = c.run([sys.executable, os.path.join(m.ROOT, "spec", "worked_camera.py"), "--check"])
@@ -334,7 +420,7 @@ def register(m):
 
     @test("camera-corpus-ext-polvis-c")
     def t_corpus(c):
-        c.notes.append("camera corpus (level ext, cases-camera/), polvis-c: " +
+        c.notes.append("camera corpus (level ext, cases/), polvis-c: " +
                        corpus_check(c, c.polvis + " -q {args} --mode {mode} --overlay {overlay} --exposure {exposure} "
                                     "{inputs} -o {output}"))
         # a tool that reads the angles with y down (S2 negated: --angles 0,-45,-90,-135) must fail

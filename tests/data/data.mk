@@ -8,3 +8,17 @@ RENDERS_DIR     := $(BUILD)/renders
 renders: $(VENV_STAMP) ## re-render tests/data/mitsuba_*.exr into build/renders/ and compare
 	$(VENV_PY) -m pip install -q --disable-pip-version-check $(RENDERS_MITSUBA)
 	$(VENV_PY) tests/data/render_mitsuba.py --out $(RENDERS_DIR) --compare tests/data
+
+# `make polanalyser-ref`: re-make the frozen polanalyser reference of spec E.9 (tests/data/polanalyser-ref/,
+# read by the CLI test camera-polanalyser-frozen in every clone, no network) with the pinned versions below in
+# a venv of its own (build/polanalyser-venv: OpenCV and matplotlib stay out of .venv), into
+# build/polanalyser-ref/, and compare it byte for byte with the committed file (exit 1 if it differs).
+POLANALYSER_PINS := polanalyser==3.0.0 opencv-python-headless==5.1.0.95 numpy==2.4.6 matplotlib==3.11.2
+POLANALYSER_VENV := $(BUILD)/polanalyser-venv
+
+.PHONY: polanalyser-ref
+polanalyser-ref: ## re-make tests/data/polanalyser-ref/ with polanalyser 3.0.0 (own venv, pip) and compare byte for byte
+	test -x $(POLANALYSER_VENV)/bin/python || $(PYTHON) -m venv $(POLANALYSER_VENV)
+	$(POLANALYSER_VENV)/bin/python -m pip install -q --disable-pip-version-check $(POLANALYSER_PINS)
+	$(POLANALYSER_VENV)/bin/python tests/cli/polanalyser_ref.py write --out $(BUILD)/polanalyser-ref \
+	    --compare tests/data/polanalyser-ref
