@@ -50,6 +50,10 @@ XZBAR_CSV = os.path.join(HERE, "..", "..", "spec", "cie1931-xbar-zbar-1nm.csv")
 # spec 13.4: the output tokens of 1.1 cases
 EXT_TOKEN_RE = re.compile(r"^(intensity|s[123](\.raw)?|polariser\.(linear\.[0-9]+(\.[0-9]+)?|circular\.(right|left)"
                           r"|sweep\.[1-9][0-9]*)|dop-spread|aolp-spread|glyphs\.[1-9][0-9]*\.[0-9]+(\.[0-9]+)?)$")
+# spec 19.1: the per-channel sheet of a mode (1-5, s1..s3 normalised or raw, glyphs)
+SHEET_RE = re.compile(r"^per-channel\.(dop|top|plane|chirality|sanity|s[123](\.raw)?|glyphs\.[1-9][0-9]*\.[0-9]+(\.[0-9]+)?)$")
+SHEET_GUTTER = 4   # (19.1) black pixels between tiles
+SHEET_LABEL = 14   # (19.1) the label strip above each tile
 
 EPS = 1e-3
 DELTA = 2.0 ** -23
@@ -734,7 +738,21 @@ def parse_token(tok):
     if tok.startswith("glyphs."):
         _, n, wtxt = tok.split(".", 2)
         return ("glyphs", int(n), float(wtxt))
+    if tok.startswith("per-channel."):
+        return ("sheet", tok[len("per-channel."):])
     return ("mode", tok)
+
+
+def sheet_geometry(n, w, h):
+    """(19.1): columns = the least c with c*c >= n, rows = ceil(n / c); tile i at column i mod c, row
+    floor(i / c); a tile is the label strip (SHEET_LABEL rows) over the w x h plot; SHEET_GUTTER black
+    pixels between tiles. Returns (sheet width, sheet height, [(x0, y0) of each tile's strip])."""
+    cols = 1
+    while cols * cols < n:
+        cols += 1
+    rows = (n + cols - 1) // cols
+    tw, th = w + SHEET_GUTTER, h + SHEET_LABEL + SHEET_GUTTER
+    return cols * tw - SHEET_GUTTER, rows * th - SHEET_GUTTER, [((i % cols) * tw, (i // cols) * th) for i in range(n)]
 
 
 def encode(v):
@@ -904,9 +922,40 @@ def main(argv):
         if key is not None:
             todo += [(m, o) for m in MODES for o in OVERLAYS if (m, o) != (a.mode, a.overlay)]
         pngs = {}
+
+        def plot(mode, overlay, wts):
+            """The float planes of one plot (modes 1-5, s1..s3, glyphs) with reduction weights wts."""
+            tok = parse_token(mode)
+            if tok[0] == "glyphs":
+                n, lw = tok[1], tok[2]
+                if not (2 <= n <= 4096 and 0 < lw < n):
+                    raise InputError("bad glyph cell %d or line width %r" % (n, lw))
+                return render_glyphs(channel_vectors(chans, L, hsign), wts, cw, n, lw, k)
+            return render(chans, L, wts, cw, hsign, mode, overlay, k, a.brk)[0]
         for mode, overlay in todo:
             tok = parse_token(mode)
             extra = []
+            if tok[0] == "sheet":  # spec 19.1: one tile per channel, CHANNEL reduction of channel i
+                if red != "mean":
+                    raise InputError("the per-channel sheet renders every channel: no --channel or --band")
+                inner = tok[1]
+                sw, sh, pos = sheet_geometry(len(L.keys), w, h)
+                out = [np.zeros((sh, sw)) for _ in range(3)]
+                for i, (x0, y0) in enumerate(pos):
+                    wi = [1.0 if j == i else 0.0 for j in range(len(L.keys))]
+                    tile = plot(inner, overlay, wi)
+                    for q in range(3):  # the label strip stays black here (its content is not compared)
+                        out[q][y0 + SHEET_LABEL:y0 + SHEET_LABEL + h, x0:x0 + w] = tile[q]
+                pmode = parse_token(inner)[0] == "glyphs" and "glyphs" or inner.split(".")[0]
+                extra = [("polvis:content", "per-channel")]
+                rgb = np.stack([encode(o) for o in out], axis=-1)
+                text = [("polvis:spec", VERSION), ("polvis:content", "per-channel"), ("polvis:mode", pmode),
+                        ("polvis:overlay", "glyphs" if pmode == "glyphs" else overlay),
+                        ("polvis:exposure", "%.17g" % k), ("polvis:exposure-rule", "auto" if auto else "explicit"),
+                        ("polvis:reduction", "per-channel"), ("polvis:layout", L.kind),
+                        ("Software", "polvis-independent.py %s" % VERSION)]
+                pngs[(mode, overlay)] = png_bytes(rgb, text)
+                continue
             if tok[0] == "filter":
                 _, filt, theta, sweep = tok
                 if sweep:  # spec 16.8: tiles theta_j = (j * 180) / N side by side
@@ -979,6 +1028,8 @@ def valid_output(m, o):
         return False
     if m in MODES:
         return True
+    if m is not None and SHEET_RE.match(m):
+        return valid_output(m[len("per-channel."):], o)
     if m is None or not EXT_TOKEN_RE.match(m):
         return False
     if m in ("dop-spread", "aolp-spread"):

@@ -15,6 +15,9 @@ OVERLAYS = ("none", "direct", "luminance")
 
 def token_args(tok):
     """python -m polvis options of a mode, or of a spec 13.4 token (level ext); None if unknown."""
+    if tok.startswith("per-channel."):  # spec 19.1: the sheet of a mode
+        inner = token_args(tok[len("per-channel."):])
+        return None if inner is None else ["--per-channel"] + inner
     if tok in MODES or tok in ("s1", "s2", "s3", "intensity", "dop-spread", "aolp-spread"):
         return ["--mode", tok]
     if tok in ("s1.raw", "s2.raw", "s3.raw"):

@@ -34,6 +34,7 @@ import math
 import os
 import random
 import re
+import shlex
 import shutil
 import struct
 import subprocess
@@ -180,19 +181,22 @@ CASES = []
 
 
 def case(cid, tests, core=False, exposure=1.0, reduction="mean", channel=None, band=None, layer=None,
-         part=None, exposure_rule="explicit", exact=False, error=None, spec="1.0", level=None, outputs=None):
+         part=None, exposure_rule="explicit", exact=False, error=None, spec="1.0", level=None, outputs=None,
+         requires=(), expected_by="polvis-c"):
     """Registers a case. `exact` documents that the case holds exactly representable edge values
     (DOP exactly 1, +-0, subnormals, ...): R15's exception. The threshold lint applies to every case.
     `error` names the spec error the input must produce (an error case: no PNG, the tool must refuse).
     `spec` is the version that introduced the case (its digest, spec 13.3); `level` "ext" and `outputs`
-    (a list of (token, overlay) of spec 13.4) make a case of the 1.1 level ext."""
+    (a list of (token, overlay) of spec 13.4) make a case of the 1.1 level ext. `requires` lists the
+    capabilities of spec 13.5 the case needs; `expected_by` "independent" makes independent.py render the
+    expected PNGs (polvis-c must agree: the per-channel sheets of 19.1, compared outside their label strips)."""
     def deco(fn):
         CASES.append({"id": cid, "tests": tests, "core": core, "build": fn, "spec": spec,
                       "level": level or ("core" if core else "full"), "outputs": outputs,
                       "parameters": {"exposure": exposure, "exposure_rule": exposure_rule,
                                      "reduction": reduction, "channel": channel, "band": band,
                                      "layer": layer, "part": part},
-                      "exact": exact, "error": error})
+                      "exact": exact, "error": error, "requires": list(requires), "expected_by": expected_by})
         return fn
     return deco
 
@@ -1119,6 +1123,38 @@ def _():
     return [part]
 
 
+# -- spec 1.1, level ext: the per-channel sheet (19.1); expected PNGs by independent.py, label strips not compared
+
+SHEET_NM = [400, 475, 550, 625, 700]
+
+
+@ext_case("ext-per-channel-spectral", "per-channel sheets (19.1) of 5 wavelengths 400..700 nm, 12x6: 3 columns, "
+          "2 rows, one empty cell; modes 1-5, s2, s3 raw and glyphs, one k for every tile; a NaN and an S0 < 0 "
+          "channel in single pixels", [("per-channel.dop", "direct"), ("per-channel.top", "none"),
+                                       ("per-channel.plane", "luminance"), ("per-channel.chirality", "direct"),
+                                       ("per-channel.sanity", "none"), ("per-channel.s2", "none"),
+                                       ("per-channel.s3.raw", "luminance"), ("per-channel.glyphs.4.1.5", "none")],
+          exposure=0.9, requires=["per-channel"], expected_by="independent")
+def _():
+    w, h = 12, 6
+    per = spread_field(SHEET_NM, w, h, 4101)
+    part = Part(w, h)
+    add_suffixed(part, [("%dnm" % nm, p) for nm, p in zip(SHEET_NM, per)], "half")
+    return [part]
+
+
+@ext_case("ext-per-channel-rgb", "per-channel sheets (19.1) of an RGB layout, 10x8: 2 columns, 2 rows (the fourth "
+          "cell black); the tiles are the CHANNEL reductions R, G, B with the Rec.709 grey of all three",
+          [("per-channel.dop", "none"), ("per-channel.plane", "direct"), ("per-channel.sanity", "luminance"),
+           ("per-channel.s1", "direct")], exposure=1.1, requires=["per-channel"], expected_by="independent")
+def _():
+    w, h = 10, 8
+    r, g, b = rgb_states(w, h, 4102)
+    part = Part(w, h)
+    add_suffixed(part, [("R", r), ("G", g), ("B", b)], "float")
+    return [part]
+
+
 GLYPH_OUTPUTS = [("glyphs.8.1", "none"), ("glyphs.8.2.5", "none"), ("glyphs.16.3", "none"), ("glyphs.6.0.75", "none")]
 
 
@@ -1354,19 +1390,47 @@ def cmd_build(a):
                                  "stderr %r)" % (c["id"], p.returncode, p.stderr.decode().strip()))
             outputs.append({"mode": "dop", "overlay": "none", "expected": None})
         todo = c["outputs"] if c["outputs"] else [(m, o) for m in MODES for o in OVERLAYS]
+        if c["expected_by"] == "independent" and not c["error"]:
+            # spec 19.1: the expected sheets come from independent.py; polvis-c must agree outside the strips
+            if not a.independent:
+                raise SystemExit("make_corpus: %s: the expected PNGs come from independent.py: give --independent CMD"
+                                 % c["id"])
+            names = ["%s-%s" % mo for mo in todo]
+            p = subprocess.run(shlex.split(a.independent) + ["--exposure", "%.17g" % params["exposure"]] + extra +
+                               [inp, "--outdir", d, "--outputs", ",".join(names)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+            if p.returncode != 0:
+                raise SystemExit("make_corpus: %s: independent.py failed (%d): %s" % (c["id"], p.returncode,
+                                                                                     p.stderr.decode().strip()))
         for mode, ov in (todo if not c["error"] else ()):
             fn = "%s-%s.png" % (mode, ov)
-            run_cli(a.cli, token_args(mode) + ["--overlay", ov, "--exposure", "%.17g" % params["exposure"]]
-                    + extra, inp, os.path.join(d, fn))
-            outputs.append({"mode": mode, "overlay": ov, "expected": fn})
+            entry = {"mode": mode, "overlay": ov, "expected": fn}
+            if c["expected_by"] == "independent":
+                ignore = sheet_strips(parts, mode)
+                entry["ignore"] = ignore
+                cli_out = os.path.join(d, "polvis-c.png")
+                run_cli(a.cli, token_args(mode) + ["--overlay", ov, "--exposure", "%.17g" % params["exposure"]]
+                        + extra, inp, cli_out)
+                diff = masked_peak(os.path.join(d, fn), cli_out, ignore)
+                os.remove(cli_out)
+                if diff > TOLERANCE["peak"]:
+                    raise SystemExit("make_corpus: %s %s: polvis-c differs from independent.py by %s codes outside "
+                                     "the label strips: do NOT commit" % (c["id"], fn, diff))
+            else:
+                run_cli(a.cli, token_args(mode) + ["--overlay", ov, "--exposure", "%.17g" % params["exposure"]]
+                        + extra, inp, os.path.join(d, fn))
+            outputs.append(entry)
             hashes[fn] = sha256(os.path.join(d, fn))
         meta = {"id": c["id"], "spec": c["spec"], "tests": c["tests"],
-                "level": c["level"], "input": "input.exr",
+                "level": c["level"], **({"requires": c["requires"]} if c["requires"] else {}), "input": "input.exr",
                 "parameters": {k: v for k, v in params.items() if v is not None},
                 "tolerance": TOLERANCE, "outputs": outputs, "sha256": hashes,
                 **({"expect_error": {"code": c["error"], "polvis_c_exit": CLI_INPUT_ERROR,
                                      "message": p.stderr.decode().strip().replace(inp, "input.exr")}} if c["error"] else {}),
-                "generator": "conformance/gen/make_corpus.py; expected PNGs by polvis-c (reference CLI)"}
+                "generator": "conformance/gen/make_corpus.py; expected PNGs by polvis-c (reference CLI)"
+                if c["expected_by"] != "independent" else
+                "conformance/gen/make_corpus.py; expected PNGs by independent.py (from the spec text), polvis-c "
+                "agreeing within 1 code outside the label strips"}
         with open(os.path.join(d, "case.json"), "w") as f:
             json.dump(meta, f, indent=1)
             f.write("\n")
@@ -1378,8 +1442,43 @@ def cmd_build(a):
               % (v, corpus_digest(cases_dir, v)))
 
 
+SHEET_GUTTER, SHEET_LABEL = 4, 14  # spec 19.1
+
+
+def sheet_strips(parts, mode):
+    """The label strips [x, y, w, h] of a per-channel sheet (spec 19.1) of the case's one part: not compared."""
+    if not mode.startswith("per-channel."):
+        return []
+    part = parts[0]
+    n = len({ch[0].split(".", 1)[1] for ch in part.channels if ch[0].startswith("S0.")}) or 1
+    cols = 1
+    while cols * cols < n:
+        cols += 1
+    return [[(i % cols) * (part.w + SHEET_GUTTER), (i // cols) * (part.h + SHEET_LABEL + SHEET_GUTTER), part.w,
+             SHEET_LABEL] for i in range(n)]
+
+
+def masked_peak(a, b, rects):
+    """The peak difference of two PNGs outside the rectangles (999 for another size)."""
+    sys.path.insert(0, os.path.join(REPO, "conformance"))
+    import pngread
+    x, y = pngread.read_png(a), pngread.read_png(b)
+    if (x.width, x.height) != (y.width, y.height):
+        return 999
+    peak = 0
+    for yy in range(x.height):
+        for xx in range(x.width):
+            if any(r[0] <= xx < r[0] + r[2] and r[1] <= yy < r[1] + r[3] for r in rects):
+                continue
+            i = 3 * (yy * x.width + xx)
+            peak = max(peak, max(abs(x.rgb[i + k] - y.rgb[i + k]) for k in range(3)))
+    return peak
+
+
 def token_args(tok):
     """polvis-c options of a mode token (a 1.0 mode, or a spec 13.4 token of the ext level)."""
+    if tok.startswith("per-channel."):  # spec 19.1
+        return ["--per-channel"] + token_args(tok[len("per-channel."):])
     if tok == "intensity":
         return ["--mode", "intensity"]
     if tok.startswith("polariser.linear."):
@@ -1516,6 +1615,8 @@ def cmd_check(a):
                     problems.append("%s: sha256 differs from case.json" % fn)
             if meta.get("spec") != c["spec"]:
                 problems.append("spec version %r != %s" % (meta.get("spec"), c["spec"]))
+            if meta.get("requires", []) != c["requires"]:
+                problems.append("requires %r != generator's %r" % (meta.get("requires"), c["requires"]))
             if meta.get("tolerance") != TOLERANCE:
                 problems.append("tolerance %r != %r" % (meta.get("tolerance"), TOLERANCE))
             want = {k: v for k, v in c["parameters"].items() if v is not None}
@@ -1603,6 +1704,7 @@ def main(argv):
     p = sub.add_parser("build")
     p.add_argument("--exrgen", required=True)
     p.add_argument("--cli", required=True)
+    p.add_argument("--independent", help="command of independent.py (the expected PNGs of the cases it renders)")
     p.add_argument("--corpus", required=True)
     p.add_argument("--cases")
     p = sub.add_parser("check")

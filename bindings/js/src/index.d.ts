@@ -252,3 +252,13 @@ export interface CameraOptions {
 export function cameraStokes(options: CameraOptions): {
   width: number; height: number; names: string[]; values: Float32Array; saturated: number;
 };
+
+/** The per-channel sheet (spec 1.1, 19.1). */
+export const SHEET_GUTTER: number;
+export const SHEET_LABEL: number;
+export function sheetLayout(n: number, width: number, height: number): {
+  width: number; height: number; tiles: { x: number; y: number }[];
+};
+export function perChannel(stokes: StokesInput, options?: Options & {
+  mode?: Mode | 'glyphs'; cell?: number; lineWidth?: number;
+}): { width: number; height: number; rgba: Uint8Array; channels: string[] };

@@ -70,12 +70,32 @@ function cameraArgs(c) {
   return r;
 }
 
-// The reduced image of a case: its EXR, or for a camera case the recovered Stokes image of E.7.
-function reduceCase(id, c, o) {
-  if (!c.camera) return polvis.reduce(polvis.openExr(caseInput(id), { part: o.part }), o);
+// The input of a case for reduce(): its EXR, or for a camera case the recovered Stokes image of E.7.
+function sourceCase(id, c, o) {
+  if (!c.camera) return [polvis.openExr(caseInput(id), { part: o.part }), o];
   const exposures = c.inputs.map((f) => decodeGrayPng(readFileSync(path.join(CORPUS, id, f))));
   const st = polvis.cameraStokes({ ...cameraArgs(c), exposures });
-  return polvis.reduce(st.values, { ...o, width: st.width, height: st.height, layout: st.names });
+  return [st.values, { ...o, width: st.width, height: st.height, layout: st.names }];
+}
+function reduceCase(id, c, o) {
+  return polvis.reduce(...sourceCase(id, c, o));
+}
+
+// A per-channel sheet (spec 19.1) as {width, height, rgb}, the label strips of out.ignore blacked out.
+function sheetCase(id, c, o, out) {
+  const [src, so] = sourceCase(id, c, o);
+  let tok = out.mode.slice('per-channel.'.length), raw = false, g = {};
+  const m = /^glyphs\.([0-9]+)\.([0-9]+(?:\.[0-9]+)?)$/.exec(tok);
+  if (m) { g = { cell: Number(m[1]), lineWidth: Number(m[2]) }; tok = 'glyphs'; }
+  if (tok.endsWith('.raw')) { raw = true; tok = tok.slice(0, -4); }
+  const sh = polvis.perChannel(src, { ...so, mode: tok, overlay: out.overlay, raw, ...g });
+  return { width: sh.width, height: sh.height, rgb: masked(rgbOf(sh.rgba), sh.width, out.ignore) };
+}
+function masked(rgb, width, rects = []) {
+  const o = Uint8Array.from(rgb);
+  for (const [x, y, w, h] of rects)
+    for (let yy = y; yy < y + h; yy++) o.fill(0, 3 * (yy * width + x), 3 * (yy * width + x + w));
+  return o;
 }
 
 test('corpus: the cases are there', () => {
@@ -104,6 +124,13 @@ for (const id of ids) {
         assert.equal(r.autoExposure(), c.parameters.exposure);
       for (const out of c.outputs) {
         const want = readPng(readFileSync(path.join(CORPUS, id, out.expected)));
+        if (out.mode.startsWith('per-channel.')) { // compared outside the label strips (spec 13.1, 19.1)
+          const sh = sheetCase(id, c, o, out);
+          assert.deepEqual([sh.width, sh.height], [want.width, want.height]);
+          const p = peak(sh.rgb, masked(want.rgb, want.width, out.ignore));
+          assert.ok(p <= 1, `${out.mode}-${out.overlay}: peak ${p}`);
+          continue;
+        }
         const p = plot(r, out, o.exposure);
         assert.equal(want.width, p.width);
         assert.equal(want.height, r.height);

@@ -22,7 +22,7 @@ from __future__ import annotations
 from typing import Any
 
 from . import camera, exr, png
-from ._api import (COMPONENT_MODES, SPREAD_MODES, glyphs, spread, spread_plot, intensity, parse_filter, polariser, KEY_GREY, KEY_SANITY_ITEMS, LAYOUTS, MODES, OVERLAYS, SANITY_CAUSES, ChannelName,
+from ._api import (COMPONENT_MODES, SPREAD_MODES, glyphs, per_channel, sheet_layout, SHEET_GUTTER, SHEET_LABEL, spread, spread_plot, intensity, parse_filter, polariser, KEY_GREY, KEY_SANITY_ITEMS, LAYOUTS, MODES, OVERLAYS, SANITY_CAUSES, ChannelName,
                    DerivedMaps, Layout, PolvisError, Rendering, auto_exposure, causes, derived, key,
                    library_path, library_version, parse_channel_name, parse_channels, reduce, render,
                    sanity, shade, visualise)
@@ -39,7 +39,7 @@ __all__ = [
     "SANITY_CAUSES", "derived", "DerivedMaps", "key", "KEY_GREY", "KEY_SANITY_ITEMS", "show", "png", "exr",
     "camera",
     "COMPONENT_MODES", "polariser", "intensity", "parse_filter", "spread", "spread_plot", "glyphs",
-    "SPREAD_MODES",
+    "SPREAD_MODES", "per_channel", "sheet_layout", "SHEET_GUTTER", "SHEET_LABEL",
 ]
 
 

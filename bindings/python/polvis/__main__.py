@@ -53,6 +53,9 @@ def _parser() -> argparse.ArgumentParser:
     p.add_argument("--polariser-sweep", metavar="N", type=int,
                    help="--mode polariser: N linear angles 0, 180/N, ... side by side (16.8)")
     p.add_argument("--raw", action="store_true", help="--mode s1|s2|s3: plot k*Sj instead of Sj/S0 (17.1)")
+    p.add_argument("--per-channel", action="store_true",
+                   help="one tile per channel of the layout, as one sheet (19.1): --mode dop, top, plane, "
+                   "chirality, sanity, s1, s2, s3 or glyphs; the label strips are left black")
     p.add_argument("--overlay", choices=OVERLAYS, default="none", help="composition (default none)")
     p.add_argument("--exposure", "-k", default="1", metavar="K|auto",
                    help="exposure k > 0 for the grey base, or 'auto' (default 1)")
@@ -155,6 +158,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             return _fail(EXIT_USAGE, "bad --line-width %r (finite, 0 < W < the cell side)" % lw)
         if args.overlay != "none":
             return _fail(EXIT_USAGE, "--mode glyphs takes no --overlay %s" % args.overlay)
+    if args.per_channel and (filter_mode or args.mode in SPREAD_MODES):
+        return _fail(EXIT_USAGE, "--per-channel needs --mode dop, top, plane, chirality, sanity, s1, s2, s3 or glyphs")
+    if args.per_channel and (args.channel is not None or args.band is not None):
+        return _fail(EXIT_USAGE, "--per-channel renders every channel: it excludes --channel and --band")
     if args.raw and args.mode not in COMPONENT_MODES:
         return _fail(EXIT_USAGE, "--raw needs --mode s1, s2 or s3")
     if args.handedness is not None and args.handedness not in ("left", "right"):
@@ -195,6 +202,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             except exr.ExrError as e:
                 return _fail(EXIT_INPUT, "%s: %s" % (args.input, e))
         handedness = args.handedness if args.handedness is not None else img.handedness
+        if args.per_channel:
+            return _sheet_image(args, img, exposure, handedness)
         if filter_mode:
             return _filter_image(args, img, exposure, reduction, handedness)
         if args.mode == "glyphs" or args.mode in SPREAD_MODES:
@@ -336,6 +345,39 @@ def _filter_image(args: argparse.Namespace, img: "object", exposure: Exposure, r
     chunks = png.plot_text(_spec_version(), args.mode, "none", k, "auto" if exposure == "auto" else "explicit",
                            info.reduction, info.kind, SOFTWARE)
     chunks.insert(len(chunks) - 1, ("polvis:filter", ftext))
+    try:
+        png.write_file(args.output, png.encode(image, chunks))
+    except OSError as e:
+        return _fail(EXIT_OUTPUT, "%s: %s" % (args.output, e.strerror or e))
+    return 0
+
+
+def _sheet_image(args: argparse.Namespace, img: "object", exposure: Exposure, handedness: Optional[str]) -> int:
+    """--per-channel (spec 1.1, 19.1): the sheet, with the chunks polvis-c writes for it."""
+    from . import png
+    from ._api import per_channel, _spec_version
+    ch = img.channels  # type: ignore[attr-defined]
+    chroma = img.chromaticities  # type: ignore[attr-defined]
+    kw = dict(handedness=handedness, layer=args.layer, chromaticities=chroma)
+    try:
+        info = parse_channels(list(ch), layer=args.layer, handedness=handedness, chromaticities=chroma)
+        k = float(auto_exposure(ch, **kw)) if exposure == "auto" else float(exposure)
+        image = per_channel(ch, args.mode, args.overlay, k, raw=args.raw, cell=args.cell, line_width=args.line_width,
+                            **kw)
+    except PolvisError as e:
+        return _fail(EXIT_INPUT, "%s: %s" % (args.input, e))
+    except (TypeError, ValueError) as e:
+        text = str(e)
+        return _fail(EXIT_INPUT, "%s: %s" % (args.input, text[len("polvis: "):] if text.startswith("polvis: ") else text))
+    glyph = args.mode == "glyphs"
+    chunks = png.plot_text(_spec_version(), args.mode, "glyphs" if glyph else args.overlay, k,
+                           "auto" if exposure == "auto" else "explicit", "per-channel", info.kind, SOFTWARE)
+    chunks.insert(1, ("polvis:content", "per-channel"))
+    if glyph:
+        chunks.insert(len(chunks) - 1, ("polvis:cell", "%d" % (16 if args.cell is None else args.cell)))
+        chunks.insert(len(chunks) - 1, ("polvis:line-width", "%.17g" % (1.0 if args.line_width is None else args.line_width)))
+    elif args.mode in COMPONENT_MODES:
+        chunks.insert(len(chunks) - 1, ("polvis:component", "raw" if args.raw else "normalised"))
     try:
         png.write_file(args.output, png.encode(image, chunks))
     except OSError as e:

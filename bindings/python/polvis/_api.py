@@ -1229,6 +1229,63 @@ def glyphs(stokes: StokesInput, cell: int = 16, line_width: float = 1.0, exposur
     return out
 
 
+#: The per-channel sheet (spec 19.1): black pixels between tiles, rows of the label strip above a tile.
+SHEET_GUTTER, SHEET_LABEL = 4, 14
+
+
+def sheet_layout(n: int, width: int, height: int) -> Tuple[int, int, List[Tuple[int, int]]]:
+    """The geometry of a per-channel sheet of n tiles of width x height (spec 19.1): (sheet width, sheet
+    height, [(x, y) of each tile's label strip]); the plot of tile i lies SHEET_LABEL rows below it."""
+    cols = 1
+    while cols * cols < n:
+        cols += 1
+    rows = (n + cols - 1) // cols
+    tw, th = width + SHEET_GUTTER, height + SHEET_LABEL + SHEET_GUTTER
+    return cols * tw - SHEET_GUTTER, rows * th - SHEET_GUTTER, [((i % cols) * tw, (i // cols) * th) for i in range(n)]
+
+
+def per_channel(stokes: StokesInput, mode: str = "dop", overlay: str = "none", exposure: Exposure = 1.0, *,
+                raw: bool = False, cell: Optional[int] = None, line_width: Optional[float] = None,
+                **kwargs: Any) -> np.ndarray:
+    """The per-channel sheet of spec 1.1, 19.1, as uint8 (H', W', 3): the plot of ``mode`` (1-5, s1..s3,
+    or "glyphs" with ``cell`` and ``line_width``) once per channel of the layout (spec order), each the
+    CHANNEL reduction of that channel with one exposure k for all (``'auto'``: the k of the image, which
+    does not depend on the reduction), in ceil(sqrt(N)) columns, each under a black label strip of
+    SHEET_LABEL rows, SHEET_GUTTER black pixels between tiles. The strips stay black here: their content
+    is presentation (polvis-c writes the channel's suffix there) and no conformance output compares it.
+    Other arguments as for :func:`reduce`, except ``reduction`` (every channel is shown)."""
+    if "reduction" in kwargs and kwargs["reduction"] not in (None, "mean"):
+        raise ValueError("polvis: per_channel renders every channel: it takes no reduction")
+    kwargs.pop("reduction", None)
+    k = _exposure(exposure)
+    if k is None:
+        k = float(auto_exposure(stokes, **kwargs))
+    info = _layout_of(stokes, kwargs)
+    tiles = []
+    for suffix in info.channels:
+        red: Reduction = ("channel", suffix)
+        if mode == "glyphs":
+            tiles.append(glyphs(stokes, 16 if cell is None else cell, 1.0 if line_width is None else line_width, k,
+                                reduction=red, **kwargs))
+        else:
+            tiles.append(visualise(stokes, mode, overlay, k, red, raw=raw, **kwargs))
+    h, w = tiles[0].shape[:2]
+    sw, sh, pos = sheet_layout(len(tiles), w, h)
+    out = np.zeros((sh, sw, 3), dtype=np.uint8)
+    for (x0, y0), t in zip(pos, tiles):
+        out[y0 + SHEET_LABEL:y0 + SHEET_LABEL + h, x0:x0 + w] = t
+    return out
+
+
+def _layout_of(stokes: StokesInput, kwargs: Dict[str, Any]) -> Layout:
+    b = _Bound(stokes, kwargs.get("layout"), kwargs.get("wavelengths"), kwargs.get("channels"), kwargs.get("layer"),
+               "mean", kwargs.get("handedness"), kwargs.get("chromaticities"), kwargs.get("channel_names"))
+    try:
+        return b.layout.info()
+    finally:
+        b.close()
+
+
 # ---- Colour keys ------------------------------------------------------------------------------------
 #: The grey g under the overlay keys (as polvis-c draws them): a pixel luminance Y = 0.5 at k = 1.
 KEY_GREY = 0.5
