@@ -108,6 +108,13 @@ def _fail(status: int, message: str) -> int:
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Entry point; returns the exit status."""
     args = _parser().parse_args(list(argv) if argv is not None else None)
+    inputs = args.input
+    camera = _camera_args(args)
+    if isinstance(camera, int):
+        return camera
+    if camera is None and len(inputs) != 1:
+        return _fail(EXIT_USAGE, "one input file only (several go with --angles)")
+    args.input = inputs[0]
     if args.exposure == "auto":
         exposure: Exposure = "auto"
     else:
@@ -168,22 +175,16 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return _fail(EXIT_USAGE, "bad handedness '%s' (left or right)" % args.handedness)
     if args.output == "":
         return _fail(EXIT_USAGE, "empty output path")
-    if args.output != "-" and os.path.exists(args.output) and os.path.exists(args.input):
-        try:
-            if os.path.samefile(args.input, args.output):
-                return _fail(EXIT_INPUT, "%s: the output would overwrite the input" % args.output)
-        except OSError:
-            pass
+    for path in inputs:
+        if args.output != "-" and os.path.exists(args.output) and os.path.exists(path):
+            try:
+                if os.path.samefile(path, args.output):
+                    return _fail(EXIT_INPUT, "%s: the output would overwrite the input" % args.output)
+            except OSError:
+                pass
     part: Union[int, str, None] = None
     if args.part is not None:
         part = int(args.part) if args.part.isdigit() else args.part
-    inputs = args.input
-    camera = _camera_args(args)
-    if isinstance(camera, int):
-        return camera
-    if camera is None and len(inputs) != 1:
-        return _fail(EXIT_USAGE, "one input file only (several go with --angles)")
-    args.input = inputs[0]
     try:
         from . import exr
         for path in inputs:
