@@ -13,7 +13,7 @@ CONF_GEN    := $(PYTHON) conformance/gen/make_corpus.py
 # One run per case ({outdir} protocol): one numpy start renders every output of a case.
 CONF_INDEP  := $(VENV_PY) conformance/adapters/independent.py \
                --exposure {exposure} --channel {channel} --band {band} --layer {layer} --part {part} \
-               {input} --outdir {outdir} --outputs {outputs}
+               {input} --outdir {outdir} --outputs {outputs} {camera}
 LEVEL ?= full
 JOBS  ?= 2
 MITSUBA_STAMP := $(VENV)/.polvis-conformance-mitsuba-ok
@@ -36,16 +36,18 @@ corpus-check: $(CONF_EXRGEN) $(CONF_EXRDUMP) ## regenerate every input.exr in a 
 # independent implementation. The expected PNGs are frozen: commit them only when this passes AND
 # the change is a spec change (bump the spec version, conformance/README.md "Changing the corpus").
 corpus: $(CONF_EXRGEN) $(CONF_CLI) $(VENV_STAMP) ## regenerate the corpus (inputs, expected PNGs, case.json, levels, README table)
-	$(CONF_GEN) build --exrgen $(CONF_EXRGEN) --cli $(CONF_CLI) --corpus conformance
+	$(CONF_GEN) build --exrgen $(CONF_EXRGEN) --cli $(CONF_CLI) --corpus conformance \
+	    --independent '$(VENV_PY) conformance/adapters/independent.py'
 	@$(CONF_RUN) --level full --jobs $(JOBS) --quiet --tool '$(CONF_INDEP)' || \
 	  { echo "corpus: independent.py disagrees with polvis-c: do NOT commit this corpus; find which one breaks the rules"; exit 1; }
 
 # Third parties: make conformance TOOL='mytool --mode {mode} ... {input} -o {output}' [LEVEL=core] [REPORT=dir]
+# [WITHOUT=camera,per-channel] (spec 13.5: skip the cases of capabilities the tool does not claim)
 # or, one run per case: TOOL='mytool ... {input} --outdir {outdir} --outputs {outputs}'. CASES=id,... for some cases.
 conformance: ## run TOOL='cmd {input} {output} ...' (or {outdir} {outputs}: one run per case) over LEVEL (default full) or CASES=; REPORT=dir for HTML/JSON/JUnit
 	@test -n "$(TOOL)" || { echo "usage: make conformance TOOL='cmd --mode {mode} --overlay {overlay} --exposure {exposure} ... {input} -o {output}' [LEVEL=core] [CASES=id,...] [REPORT=dir]"; \
 	  echo "   or: make conformance TOOL='cmd --exposure {exposure} ... {input} --outdir {outdir} --outputs {outputs}' (one run per case)"; exit 2; }
-	$(CONF_RUN) $(if $(CASES),--cases $(CASES),--level $(LEVEL)) --jobs $(JOBS) --tool '$(TOOL)' $(if $(REPORT),--report $(REPORT))
+	$(CONF_RUN) $(if $(CASES),--cases $(CASES),--level $(LEVEL)) --jobs $(JOBS) --tool '$(TOOL)' $(if $(REPORT),--report $(REPORT)) $(if $(WITHOUT),--without $(WITHOUT))
 
 # Mitsuba 3.9.1's own polvis formulas (adapters/mitsuba_polvis.py). Not part of `make check`: it is
 # expected to fail most cases (see conformance/README.md); the report shows where and why.
