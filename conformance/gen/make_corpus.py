@@ -1731,7 +1731,7 @@ def main(argv):
 # ---- Camera input (spec Appendix E): level ext, "spec": "1.1" --------------------------------------------
 #
 #     make_corpus.py camera build --cli POLVIS_C --corpus CONFDIR [--check-tool CMD]
-#         write CONFDIR/cases-camera/<id>/: the input PNG(s), the expected PNGs (rendered by the reference
+#         write CONFDIR/cases/<id>/: the input PNG(s), the expected PNGs (rendered by the reference
 #         CLI) and case.json; with --check-tool, refuse to write unless that tool (independent.py) agrees
 #     make_corpus.py camera check --corpus CONFDIR [--tool CMD] [--cases ID,...]
 #         regenerate every input PNG and compare it (and every sha256) with the committed case; with --tool,
