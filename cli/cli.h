@@ -6,6 +6,7 @@
  *   options.c   the option table: parsing, the --help text, the checks of combinations
  *   source.c    the input: an EXR part or the demo scene, its layout and band producer
  *   render.c    --mode / --all / --demo: the two streaming passes and the hints
+ *   output_set.c  --all / --demo: the keys and the contact sheet files, all-or-none publication
  *   frames.c    several inputs, @LIST, -o patterns: one child process per frame
  *   compose.c   one output PNG: plot rows, optional label strip and legend, contact sheet tile
  *   outputs.c   the table of outputs (modes, compositions, titles, file names), keys and sheet files
@@ -111,6 +112,11 @@ int cli_parse_u64(const char *s, uint64_t *out);
 /* main.c: flushes stdout, keeping the errno of the first failure for the message main() prints at the
  * end (exit 4). 0 or -1. */
 int cli_stdout_flush(void);
+/* main.c: the stop signals (SIGINT, SIGTERM, SIGHUP), in one place for main() and frames.c. handler
+ * gets them; cli_signal_abort_outputs is the handler of a process that writes outputs (it removes the
+ * unfinished temporary files, then dies of the signal, so that the parent sees how it ended). */
+void cli_catch_stop_signals(void (*handler)(int));
+void cli_signal_abort_outputs(int sig);
 
 /* render.c, info.c, demo_exr.c: the actions; each returns the exit status. */
 int cli_run_render(const cli_opts *o);

@@ -34,6 +34,7 @@ import math
 import os
 import random
 import re
+import shlex
 import shutil
 import struct
 import subprocess
@@ -42,7 +43,7 @@ import tempfile
 
 REPO = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 SPEC_FILE = os.path.join(REPO, "spec", "polvis-spec.md")
-HEADER_FILE = os.path.join(REPO, "libpolvis", "polvis.h")
+HEADER_FILE = os.path.join(REPO, "include", "polvis.h")
 
 
 def spec_version():
@@ -180,19 +181,22 @@ CASES = []
 
 
 def case(cid, tests, core=False, exposure=1.0, reduction="mean", channel=None, band=None, layer=None,
-         part=None, exposure_rule="explicit", exact=False, error=None, spec="1.0", level=None, outputs=None):
+         part=None, exposure_rule="explicit", exact=False, error=None, spec="1.0", level=None, outputs=None,
+         requires=(), expected_by="polvis-c"):
     """Registers a case. `exact` documents that the case holds exactly representable edge values
     (DOP exactly 1, +-0, subnormals, ...): R15's exception. The threshold lint applies to every case.
     `error` names the spec error the input must produce (an error case: no PNG, the tool must refuse).
     `spec` is the version that introduced the case (its digest, spec 13.3); `level` "ext" and `outputs`
-    (a list of (token, overlay) of spec 13.4) make a case of the 1.1 level ext."""
+    (a list of (token, overlay) of spec 13.4) make a case of the 1.1 level ext. `requires` lists the
+    capabilities of spec 13.5 the case needs; `expected_by` "independent" makes independent.py render the
+    expected PNGs (polvis-c must agree: the per-channel sheets of 19.1, compared outside their label strips)."""
     def deco(fn):
         CASES.append({"id": cid, "tests": tests, "core": core, "build": fn, "spec": spec,
                       "level": level or ("core" if core else "full"), "outputs": outputs,
                       "parameters": {"exposure": exposure, "exposure_rule": exposure_rule,
                                      "reduction": reduction, "channel": channel, "band": band,
                                      "layer": layer, "part": part},
-                      "exact": exact, "error": error})
+                      "exact": exact, "error": error, "requires": list(requires), "expected_by": expected_by})
         return fn
     return deco
 
@@ -1119,6 +1123,38 @@ def _():
     return [part]
 
 
+# -- spec 1.1, level ext: the per-channel sheet (19.1); expected PNGs by independent.py, label strips not compared
+
+SHEET_NM = [400, 475, 550, 625, 700]
+
+
+@ext_case("ext-per-channel-spectral", "per-channel sheets (19.1) of 5 wavelengths 400..700 nm, 12x6: 3 columns, "
+          "2 rows, one empty cell; modes 1-5, s2, s3 raw and glyphs, one k for every tile; a NaN and an S0 < 0 "
+          "channel in single pixels", [("per-channel.dop", "direct"), ("per-channel.top", "none"),
+                                       ("per-channel.plane", "luminance"), ("per-channel.chirality", "direct"),
+                                       ("per-channel.sanity", "none"), ("per-channel.s2", "none"),
+                                       ("per-channel.s3.raw", "luminance"), ("per-channel.glyphs.4.1.5", "none")],
+          exposure=0.9, requires=["per-channel"], expected_by="independent")
+def _():
+    w, h = 12, 6
+    per = spread_field(SHEET_NM, w, h, 4101)
+    part = Part(w, h)
+    add_suffixed(part, [("%dnm" % nm, p) for nm, p in zip(SHEET_NM, per)], "half")
+    return [part]
+
+
+@ext_case("ext-per-channel-rgb", "per-channel sheets (19.1) of an RGB layout, 10x8: 2 columns, 2 rows (the fourth "
+          "cell black); the tiles are the CHANNEL reductions R, G, B with the Rec.709 grey of all three",
+          [("per-channel.dop", "none"), ("per-channel.plane", "direct"), ("per-channel.sanity", "luminance"),
+           ("per-channel.s1", "direct")], exposure=1.1, requires=["per-channel"], expected_by="independent")
+def _():
+    w, h = 10, 8
+    r, g, b = rgb_states(w, h, 4102)
+    part = Part(w, h)
+    add_suffixed(part, [("R", r), ("G", g), ("B", b)], "float")
+    return [part]
+
+
 GLYPH_OUTPUTS = [("glyphs.8.1", "none"), ("glyphs.8.2.5", "none"), ("glyphs.16.3", "none"), ("glyphs.6.0.75", "none")]
 
 
@@ -1354,19 +1390,47 @@ def cmd_build(a):
                                  "stderr %r)" % (c["id"], p.returncode, p.stderr.decode().strip()))
             outputs.append({"mode": "dop", "overlay": "none", "expected": None})
         todo = c["outputs"] if c["outputs"] else [(m, o) for m in MODES for o in OVERLAYS]
+        if c["expected_by"] == "independent" and not c["error"]:
+            # spec 19.1: the expected sheets come from independent.py; polvis-c must agree outside the strips
+            if not a.independent:
+                raise SystemExit("make_corpus: %s: the expected PNGs come from independent.py: give --independent CMD"
+                                 % c["id"])
+            names = ["%s-%s" % mo for mo in todo]
+            p = subprocess.run(shlex.split(a.independent) + ["--exposure", "%.17g" % params["exposure"]] + extra +
+                               [inp, "--outdir", d, "--outputs", ",".join(names)],
+                               stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+            if p.returncode != 0:
+                raise SystemExit("make_corpus: %s: independent.py failed (%d): %s" % (c["id"], p.returncode,
+                                                                                     p.stderr.decode().strip()))
         for mode, ov in (todo if not c["error"] else ()):
             fn = "%s-%s.png" % (mode, ov)
-            run_cli(a.cli, token_args(mode) + ["--overlay", ov, "--exposure", "%.17g" % params["exposure"]]
-                    + extra, inp, os.path.join(d, fn))
-            outputs.append({"mode": mode, "overlay": ov, "expected": fn})
+            entry = {"mode": mode, "overlay": ov, "expected": fn}
+            if c["expected_by"] == "independent":
+                ignore = sheet_strips(parts, mode)
+                entry["ignore"] = ignore
+                cli_out = os.path.join(d, "polvis-c.png")
+                run_cli(a.cli, token_args(mode) + ["--overlay", ov, "--exposure", "%.17g" % params["exposure"]]
+                        + extra, inp, cli_out)
+                diff = masked_peak(os.path.join(d, fn), cli_out, ignore)
+                os.remove(cli_out)
+                if diff > TOLERANCE["peak"]:
+                    raise SystemExit("make_corpus: %s %s: polvis-c differs from independent.py by %s codes outside "
+                                     "the label strips: do NOT commit" % (c["id"], fn, diff))
+            else:
+                run_cli(a.cli, token_args(mode) + ["--overlay", ov, "--exposure", "%.17g" % params["exposure"]]
+                        + extra, inp, os.path.join(d, fn))
+            outputs.append(entry)
             hashes[fn] = sha256(os.path.join(d, fn))
         meta = {"id": c["id"], "spec": c["spec"], "tests": c["tests"],
-                "level": c["level"], "input": "input.exr",
+                "level": c["level"], **({"requires": c["requires"]} if c["requires"] else {}), "input": "input.exr",
                 "parameters": {k: v for k, v in params.items() if v is not None},
                 "tolerance": TOLERANCE, "outputs": outputs, "sha256": hashes,
                 **({"expect_error": {"code": c["error"], "polvis_c_exit": CLI_INPUT_ERROR,
                                      "message": p.stderr.decode().strip().replace(inp, "input.exr")}} if c["error"] else {}),
-                "generator": "conformance/gen/make_corpus.py; expected PNGs by polvis-c (reference CLI)"}
+                "generator": "conformance/gen/make_corpus.py; expected PNGs by polvis-c (reference CLI)"
+                if c["expected_by"] != "independent" else
+                "conformance/gen/make_corpus.py; expected PNGs by independent.py (from the spec text), polvis-c "
+                "agreeing within 1 code outside the label strips"}
         with open(os.path.join(d, "case.json"), "w") as f:
             json.dump(meta, f, indent=1)
             f.write("\n")
@@ -1378,8 +1442,43 @@ def cmd_build(a):
               % (v, corpus_digest(cases_dir, v)))
 
 
+SHEET_GUTTER, SHEET_LABEL = 4, 14  # spec 19.1
+
+
+def sheet_strips(parts, mode):
+    """The label strips [x, y, w, h] of a per-channel sheet (spec 19.1) of the case's one part: not compared."""
+    if not mode.startswith("per-channel."):
+        return []
+    part = parts[0]
+    n = len({ch[0].split(".", 1)[1] for ch in part.channels if ch[0].startswith("S0.")}) or 1
+    cols = 1
+    while cols * cols < n:
+        cols += 1
+    return [[(i % cols) * (part.w + SHEET_GUTTER), (i // cols) * (part.h + SHEET_LABEL + SHEET_GUTTER), part.w,
+             SHEET_LABEL] for i in range(n)]
+
+
+def masked_peak(a, b, rects):
+    """The peak difference of two PNGs outside the rectangles (999 for another size)."""
+    sys.path.insert(0, os.path.join(REPO, "conformance"))
+    import pngread
+    x, y = pngread.read_png(a), pngread.read_png(b)
+    if (x.width, x.height) != (y.width, y.height):
+        return 999
+    peak = 0
+    for yy in range(x.height):
+        for xx in range(x.width):
+            if any(r[0] <= xx < r[0] + r[2] and r[1] <= yy < r[1] + r[3] for r in rects):
+                continue
+            i = 3 * (yy * x.width + xx)
+            peak = max(peak, max(abs(x.rgb[i + k] - y.rgb[i + k]) for k in range(3)))
+    return peak
+
+
 def token_args(tok):
     """polvis-c options of a mode token (a 1.0 mode, or a spec 13.4 token of the ext level)."""
+    if tok.startswith("per-channel."):  # spec 19.1
+        return ["--per-channel"] + token_args(tok[len("per-channel."):])
     if tok == "intensity":
         return ["--mode", "intensity"]
     if tok.startswith("polariser.linear."):
@@ -1419,10 +1518,14 @@ def write_levels(root):
                 f.write(c["id"] + "\n")
     with open(os.path.join(ld, "ext.txt"), "w") as f:
         f.write("# polvis conformance level ext: the spec 1.1 plots (filter images, component plots, "
-                "wavelength spread, glyphs; generated by make_corpus.py)\n")
-        for c in CASES:
-            if c["level"] == "ext":
-                f.write(c["id"] + "\n")
+                "wavelength spread, glyphs, camera input; generated by make_corpus.py)\n")
+        for cid in ext_ids():
+            f.write(cid + "\n")
+
+
+def ext_ids():
+    """The cases of level ext: the generator's ext cases, then the camera cases (spec E.11)."""
+    return [c["id"] for c in CASES if c["level"] == "ext"] + camera_ids()
 
 
 BEGIN = "<!-- BEGIN CASE TABLE (generated by conformance/gen/make_corpus.py) -->"
@@ -1445,6 +1548,9 @@ def case_table(root):
             ps.append("**refuse: %s**" % c["error"])
         rows.append("| `%s` | %s | %s | %s |" % (c["id"], c["level"], ", ".join(ps),
                                                  c["tests"].replace("|", "\\|")))
+    for cid, tests, args, ins, outs in camera_cases():
+        rows.append("| `%s` | ext | k=1, camera: `%s`, requires camera | %s |" % (cid, " ".join(args),
+                                                                               tests.replace("|", "\\|")))
     return "\n".join(rows)
 
 
@@ -1472,7 +1578,7 @@ def cmd_check(a):
     cases_dir = os.path.join(root, "cases")
     bad = []
     passed = 0
-    known = [c["id"] for c in CASES]
+    known = [c["id"] for c in CASES] + camera_ids()
     present = sorted(os.listdir(cases_dir)) if os.path.isdir(cases_dir) else []
     for extra in sorted(set(present) - set(known)):
         bad.append("%s: directory in cases/ that make_corpus.py does not define" % extra)
@@ -1483,8 +1589,8 @@ def cmd_check(a):
         return [l.split("#")[0].strip() for l in open(p) if l.split("#")[0].strip()] if os.path.isfile(p) else None
     if ids(lv_full) != [c["id"] for c in CASES if c["level"] != "ext"]:
         bad.append("levels/full.txt does not list exactly the generator's cases of levels core and full")
-    if ids(os.path.join(root, "levels", "ext.txt")) != [c["id"] for c in CASES if c["level"] == "ext"]:
-        bad.append("levels/ext.txt does not list exactly the generator's ext cases")
+    if ids(os.path.join(root, "levels", "ext.txt")) != ext_ids():
+        bad.append("levels/ext.txt does not list exactly the generator's ext cases (camera cases included)")
     if ids(lv_core) != [c["id"] for c in CASES if c["core"]]:
         bad.append("levels/core.txt does not list exactly the generator's core cases")
     notes, recoded = [], []
@@ -1509,6 +1615,8 @@ def cmd_check(a):
                     problems.append("%s: sha256 differs from case.json" % fn)
             if meta.get("spec") != c["spec"]:
                 problems.append("spec version %r != %s" % (meta.get("spec"), c["spec"]))
+            if meta.get("requires", []) != c["requires"]:
+                problems.append("requires %r != generator's %r" % (meta.get("requires"), c["requires"]))
             if meta.get("tolerance") != TOLERANCE:
                 problems.append("tolerance %r != %r" % (meta.get("tolerance"), TOLERANCE))
             want = {k: v for k, v in c["parameters"].items() if v is not None}
@@ -1544,12 +1652,16 @@ def cmd_check(a):
                 passed += 1
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+    # the camera cases (spec E.11): regenerated input PNGs bit-identical, case.json as generated, every sha256
+    cam_passed, cam_bad = camera_check(cases_dir, camera_cases())
+    passed += cam_passed
+    bad.extend(cam_bad)
     # The corpus is normative (spec section 13.3): it may only change together with the spec, which names
-    # its version in its title, in libpolvis/polvis.h, and records the digest of the whole corpus.
+    # its version in its title, in include/polvis.h, and records the digest of the whole corpus.
     extra = 0
     m = re.search(r'#define POLVIS_SPEC_VERSION_STRING "([^"]*)"', open(HEADER_FILE).read())
     if not m or m.group(1) != SPEC_VERSION:
-        bad.append("libpolvis/polvis.h implements spec %r, spec/polvis-spec.md is version %s"
+        bad.append("include/polvis.h implements spec %r, spec/polvis-spec.md is version %s"
                    % (m.group(1) if m else None, SPEC_VERSION))
         extra += 1
     recorded = DIGEST_RE.findall(open(SPEC_FILE, encoding="utf-8").read())
@@ -1577,7 +1689,7 @@ def cmd_check(a):
         print("corpus-check: note: %s" % n)
     for b in bad:
         print("corpus-check: FAIL %s" % b)
-    failed = len(CASES) + 1 - passed
+    failed = len(CASES) + len(camera_ids()) + 1 - passed
     print("corpus-check: %d passed, %d failed%s" % (passed, failed, "" if not bad else " (%d problems)" % len(bad)))
     return 1 if bad else 0
 
@@ -1592,6 +1704,7 @@ def main(argv):
     p = sub.add_parser("build")
     p.add_argument("--exrgen", required=True)
     p.add_argument("--cli", required=True)
+    p.add_argument("--independent", help="command of independent.py (the expected PNGs of the cases it renders)")
     p.add_argument("--corpus", required=True)
     p.add_argument("--cases")
     p = sub.add_parser("check")
@@ -1618,17 +1731,34 @@ def main(argv):
 # ---- Camera input (spec Appendix E): level ext, "spec": "1.1" --------------------------------------------
 #
 #     make_corpus.py camera build --cli POLVIS_C --corpus CONFDIR [--check-tool CMD]
-#         write CONFDIR/cases-camera/<id>/: the input PNG(s), the expected PNGs (rendered by the reference
+#         write CONFDIR/cases/<id>/: the input PNG(s), the expected PNGs (rendered by the reference
 #         CLI) and case.json; with --check-tool, refuse to write unless that tool (independent.py) agrees
 #     make_corpus.py camera check --corpus CONFDIR [--tool CMD] [--cases ID,...]
 #         regenerate every input PNG and compare it (and every sha256) with the committed case; with --tool,
 #         run CMD on every output and compare its pixels with the expected PNG (1 code, spec 13.1)
 #
 # CMD is a command line with the placeholders {args} (the case's camera options, e.g. --camera sony-mono),
-# {inputs} (the input PNG paths), {mode}, {overlay}, {exposure} and {output}. The cases live apart from
-# cases/ (whose files make the 1.0 digest of spec 13.3) until the 1.1 digest rule is in place.
+# {inputs} (the input PNG paths), {mode}, {overlay}, {exposure} and {output}. The cases live in cases/
+# with "spec": "1.1" (they enter the 1.1 digest of spec 13.3, never the 1.0 one), "requires": ["camera"]
+# (spec 13.5), "inputs" and "camera" (the runner's {input} and {camera}, spec E.11); `make_corpus.py check`
+# (corpus-check) checks them with the other cases: regenerated inputs bit-identical, every sha256.
 
-CAMERA_DIR = "cases-camera"
+CAMERA_DIR = "cases"
+CAMERA_GENERATOR = ("conformance/gen/make_corpus.py camera; expected PNGs by polvis-c (reference CLI), "
+                    "cross-checked with independent.py (within 1 code)")
+
+
+def camera_meta(cid, tests, args, inputs, outs, hashes):
+    """case.json of a camera case (spec E.11, 13.5): the runner's format, with inputs and camera options."""
+    return {"id": cid, "spec": "1.1", "tests": tests, "level": "ext", "requires": ["camera"],
+            "inputs": list(inputs), "camera": list(args),
+            "parameters": {"exposure": 1.0, "exposure_rule": "explicit", "reduction": "mean"}, "tolerance": TOLERANCE,
+            "outputs": [{"mode": m, "overlay": o, "expected": "%s-%s.png" % (m, o)} for m, o in outs],
+            "sha256": dict(sorted(hashes.items())), "generator": CAMERA_GENERATOR}
+
+
+def camera_ids():
+    return [c[0] for c in camera_cases()]
 CAMERA_SENSOR = ((90, 45), (135, 0))  # spec (E-1)
 
 
@@ -1743,7 +1873,6 @@ def camera_main(argv):
     ap.add_argument("--cases", help="ID,...: only these cases")
     a = ap.parse_args(argv)
     root = os.path.join(os.path.abspath(a.corpus), CAMERA_DIR)
-    bad, passed = [], 0
     chosen = [c for c in camera_cases() if not a.cases or c[0] in a.cases.split(",")]
     for cid, tests, args, ins, outs in chosen:
         d = os.path.join(root, cid)
@@ -1776,24 +1905,37 @@ def camera_main(argv):
                     shutil.copy(os.path.join(tmp, fn), os.path.join(d, fn))
             finally:
                 shutil.rmtree(tmp, ignore_errors=True)
-            meta = {"id": cid, "tests": tests, "spec": "1.1", "level": "ext",
-                    "camera": {"args": args, "inputs": sorted(blobs)},
-                    "parameters": {"exposure": 1.0, "exposure_rule": "explicit"}, "tolerance": TOLERANCE,
-                    "outputs": ["%s-%s" % mo for mo in outs],
-                    "sha256": {fn: sha256(os.path.join(d, fn)) for fn in sorted(os.listdir(d))}}
+            meta = camera_meta(cid, tests, args, sorted(blobs), outs,
+                               {fn: sha256(os.path.join(d, fn)) for fn in sorted(os.listdir(d))})
             with open(os.path.join(d, "case.json"), "w") as f:
                 json.dump(meta, f, indent=1)
                 f.write("\n")
             print("camera: wrote %s" % cid)
-            continue
+    if a.cmd == "check":
+        passed, bad = camera_check(root, chosen, a.tool)
+        for b in bad:
+            print("camera-corpus: FAIL %s" % b)
+        print("camera-corpus: %d passed, %d failed" % (passed, len(chosen) - passed))
+        return 1 if bad else 0
+    return 0
+
+
+def camera_check(root, chosen, tool=None):
+    """(passed, problems) of the camera cases `chosen` (camera_cases() entries) under root (= cases/)."""
+    bad, passed = [], 0
+    for cid, tests, args, ins, outs in chosen:
+        d = os.path.join(root, cid)
+        blobs = {n: camera_png(*v) for n, v in ins.items()}
         problems = []
         cj = os.path.join(d, "case.json")
         if not os.path.isfile(cj):
             bad.append("%s: no case.json" % cid)
             continue
         meta = json.load(open(cj))
-        if meta.get("spec") != "1.1" or meta.get("level") != "ext" or meta.get("camera", {}).get("args") != args:
-            problems.append("case.json does not state spec 1.1, level ext and the camera options")
+        want = camera_meta(cid, tests, args, sorted(blobs), outs, meta.get("sha256", {}))
+        if meta != want:
+            problems.append("case.json is not what the generator writes (spec 1.1, level ext, requires camera, "
+                            "inputs, camera options, outputs)")
         files = set(os.listdir(d)) - {"case.json"}
         if files != set(meta.get("sha256", {})):
             problems.append("files %s differ from the sha256 list" % sorted(files))
@@ -1803,14 +1945,14 @@ def camera_main(argv):
         for n, b in blobs.items():
             if hashlib.sha256(b).hexdigest() != meta.get("sha256", {}).get(n):
                 problems.append("regenerated %s is not bit-identical to the committed one" % n)
-        if a.tool and not problems:
+        if tool and not problems:
             tmp = tempfile.mkdtemp(prefix="polvis-camera-run-")
             try:
-                paths = [os.path.join(d, n) for n in meta["camera"]["inputs"]]
-                for mo in meta["outputs"]:
+                paths = [os.path.join(d, n) for n in meta["inputs"]]
+                for mo in ("%s-%s" % (x["mode"], x["overlay"]) for x in meta["outputs"]):
                     m, o = mo.split("-")
                     out = os.path.join(tmp, mo + ".png")
-                    rc, err = camera_run(a.tool, args, paths, m, o, out)
+                    rc, err = camera_run(tool, args, paths, m, o, out)
                     if rc:
                         problems.append("%s: the tool failed (exit %d): %s" % (mo, rc, err.strip()[:200]))
                         continue
@@ -1823,12 +1965,7 @@ def camera_main(argv):
             bad.extend("%s: %s" % (cid, p) for p in problems)
         else:
             passed += 1
-    if a.cmd == "check":
-        for b in bad:
-            print("camera-corpus: FAIL %s" % b)
-        print("camera-corpus: %d passed, %d failed" % (passed, len(chosen) - passed))
-        return 1 if bad else 0
-    return 0
+    return passed, bad
 
 
 if __name__ == "__main__":

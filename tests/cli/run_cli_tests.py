@@ -469,6 +469,56 @@ def t_exrwrite_unit(c):
     check(rc == 0, "test_exrwrite failed:\n" + "\n".join(l for l in out.decode().splitlines() if l.startswith("FAIL")))
 
 
+@test("tool-output-py")
+def t_tool_output_py(c):
+    """tools/common/tool_output.py, the atomic writer of spec/worked_examples.py and independent.py: the
+    bytes under the name with a plain open()'s mode, nothing left behind on failure, the folder form all
+    or nothing (a second folder under a taken name is refused and removed)."""
+    sys.path.insert(0, os.path.join(ROOT, "tools", "common"))
+    try:
+        import tool_output
+    finally:
+        sys.path.pop(0)
+    d = c.newdir("tool-output-py")
+    path = os.path.join(d, "a.txt")
+    for data, want in ((b"\x00\x01 bytes", b"\x00\x01 bytes"), ("t\u00e9xt\n", "t\u00e9xt\n".encode("utf-8"))):
+        tool_output.write_atomic(path, data)
+        check(open(path, "rb").read() == want, "write_atomic wrote %r, want %r" % (open(path, "rb").read(), want))
+    mask = os.umask(0o022)
+    try:
+        tool_output.write_atomic(path, b"m", sync=False)
+    finally:
+        os.umask(mask)
+    check(stat.S_IMODE(os.stat(path).st_mode) == 0o644, "mode %o, want 644" % stat.S_IMODE(os.stat(path).st_mode))
+    os.mkdir(os.path.join(d, "taken"))
+    open(os.path.join(d, "taken", "x"), "w").close()
+    for bad in (os.path.join(d, "taken"), os.path.join(d, "no", "such", "dir", "f")):
+        try:
+            tool_output.write_atomic(bad, b"x")
+            raise Fail("write_atomic(%s) did not fail" % bad)
+        except OSError:
+            pass
+    check(open(path, "rb").read() == b"m", "a failed write changed another file")
+    final = os.path.join(d, "cache")
+    with tool_output.atomic_dir(final) as tmp:
+        check(not os.path.exists(final), "the folder is visible before the block ends")
+        open(os.path.join(tmp, "1.png"), "wb").close()
+    check(os.listdir(final) == ["1.png"], "atomic_dir made %s" % os.listdir(final))
+    try:
+        with tool_output.atomic_dir(final) as tmp:
+            open(os.path.join(tmp, "2.png"), "wb").close()
+        raise Fail("atomic_dir replaced an existing folder")
+    except OSError:
+        pass
+    try:
+        with tool_output.atomic_dir(os.path.join(d, "cache2")):
+            raise KeyError("stop")
+    except KeyError:
+        pass
+    left = sorted(set(os.listdir(d)) - {"a.txt", "taken", "cache"})
+    check(not left and os.listdir(final) == ["1.png"], "left behind: %s, cache holds %s" % (left, os.listdir(final)))
+
+
 def run_c_unit(c, name):
     rc, out, err = c.run([os.path.join(c.build, "tests-cli", name)])
     fails = [l for l in out.decode(errors="replace").splitlines() if l.startswith("FAIL")]
@@ -1106,6 +1156,71 @@ def t_handedness(c):
         check(rc == 2, "polarisationHandedness %r: exit %d, want 2" % (val, rc))
     rc, _, _ = c.pv("--mode", "chirality", "--handedness", "up", plain, "-o", os.path.join(d, "x.png"))
     check(rc == 1, "--handedness up: exit %d, want 1" % rc)
+    outdir_clean(d)
+
+
+def man_text():
+    """cli/polvis-c.1 as plain words: roff requests (.B, .BR, ...) and font escapes dropped, \\- as -, one
+    space between words (so that a check does not depend on where the source breaks its lines)."""
+    words = []
+    with open(os.path.join(ROOT, "cli", "polvis-c.1")) as f:
+        for line in f:
+            line = line.rstrip("\n")
+            if line.startswith((".\\\"", "'\\\"")):
+                continue
+            if line.startswith("."):  # .B a b: words; .BR a b: alternating fonts, no space between
+                req, _, rest = line[1:].partition(" ")
+                args = [q or w for q, w in re.findall(r'"([^"]*)"|(\S+)', rest)]
+                line = ("" if req in ("BR", "BI", "IR", "RB", "IB", "RI") else " ").join(args)
+            words.append(re.sub(r"\\f[BIRP]", "", line).replace("\\-", "-").replace("\\(em", "-"))
+    return " ".join(" ".join(words).split())
+
+
+@test("part-and-handedness-as-documented")
+def t_part_handedness_documented(c):
+    """The --part and --handedness rules of spec Appendix D.2, in polvis-c(1) and in what polvis-c does:
+    an index if strtoull converts the whole value and it does not start with + or -, else a name; an
+    all-digit name only by its index; --part twice is a usage error; --handedness exactly left|right, the
+    last one given applies, and with it the attribute is not read."""
+    man = man_text()
+    for words in ("strtoull(3) (base 10) converts as a whole is a part index counted from 0",
+                  "(+1, -1, p1 are names)", "whose name is all digits can therefore be selected only by its index",
+                  "An index out of range or an unknown name is an input error (status 2)",
+                  "it does not depend on --layer", "Giving --part twice is a usage error",
+                  "The value must be exactly left or right", "anything else is a usage error (status 1)",
+                  "the attribute is not read at all", "the last one applies"):
+        check(words in man, "polvis-c.1 does not say %r (spec D.2)" % words)
+    out, _ = c.pv_ok("--help")
+    for words in (b"read part N (from 0) or the part named NAME", b"attribute (the last one applies)"):
+        check(words in out, "--help does not say %r" % words.decode())
+    w, h = 4, 3
+    exr = c.exr("parts-d2", [
+        {"name": "first", "w": w, "h": h, "channels": mono_channels(w, h, ramp(w, h))},
+        {"name": "7", "w": w, "h": h, "channels": mono_channels(w, h, ramp_b(w, h))},
+        {"name": "+1", "w": w, "h": h, "handedness": "Left", "channels": mono_channels(w, h, ramp_b(w, h))}])
+    expect_image(render(c, exr, "--mode", "dop", "--part", "01"), w, h, ramp_b(w, h), "float")  # index 1
+    expect_image(render(c, exr, "--mode", "dop", "--part", "first"), w, h, ramp(w, h), "float")
+    d = c.newdir("d2")
+    rc, _, err = c.pv("--mode", "dop", "--part", "7", exr, "-o", os.path.join(d, "x.png"))
+    check(rc == 2, "--part 7 (a name of digits, 3 parts): exit %d, want 2 (%s)" % (rc, err.strip()))
+    rc, _, err = c.pv("--mode", "dop", "--part", "0", "--part", "0", exr, "-o", os.path.join(d, "x.png"))
+    check(rc == 1, "--part twice: exit %d, want 1 (%s)" % (rc, err.strip()))
+    # '+1' is a name: the part whose attribute is 'Left' (bad), read only without --handedness
+    rc, _, err = c.pv("--mode", "dop", "--part", "+1", exr, "-o", os.path.join(d, "x.png"))
+    check(rc == 2 and "Left" in err, "--part +1 (attribute 'Left'): exit %d, want 2 (%s)" % (rc, err.strip()))
+    outdir_clean(d)
+    expect_image(render(c, exr, "--mode", "dop", "--part", "+1", "--handedness", "right"), w, h, ramp_b(w, h),
+                 "float")
+    rc_vec = lambda x, y: (1.0, 0.0, 0.0, 0.5)  # noqa: E731  S3 > 0: right circular unless flipped
+    plain = c.exr("hand-none", [{"w": 2, "h": 1, "channels": mono_channels(2, 1, rc_vec)}])
+    blue, yellow = (0, 0, 188), (188, 188, 0)
+    px_check(render(c, plain, "--mode", "chirality", "--handedness", "right", "--handedness", "left"), 0, 0, yellow,
+             what="--handedness right then left")
+    px_check(render(c, plain, "--mode", "chirality", "--handedness=left", "--handedness=right"), 0, 0, blue,
+             what="--handedness=left then =right")
+    for bad in ("Left", "RIGHT", ""):
+        rc, _, err = c.pv("--mode", "chirality", "--handedness", bad, plain, "-o", os.path.join(d, "x.png"))
+        check(rc == 1, "--handedness %r: exit %d, want 1" % (bad, rc))
     outdir_clean(d)
 
 
@@ -1916,13 +2031,13 @@ def check_example_output(out):
 
 @test("readme-c-example-build-tree")
 def t_readme_c_build(c):
-    """The README's C program compiles against the build tree (-Ilibpolvis -Lbuild, rpath) and prints the
+    """The README's C program compiles against the build tree (-Iinclude -Lbuild, rpath) and prints the
     spec's worked-example codes."""
     d, src = readme_c_example(c)
     cc, extra = example_flags()
     exe = os.path.join(d, "app")
     rc, _, err = c.run([cc] + extra + ["-std=c99", "-Wall", "-Wextra", "-Werror", "-pedantic", src,
-                        "-I" + os.path.join(ROOT, "libpolvis"), "-L" + c.build, "-lpolvis",
+                        "-I" + os.path.join(ROOT, "include"), "-L" + c.build, "-lpolvis",
                         "-Wl,-rpath," + c.build, "-o", exe])
     check(rc == 0, "compiling the README's C example failed:\n" + err[:1500])
     rc, out, err = c.run([exe])

@@ -9,7 +9,11 @@ first (`make check-build` builds it).
 Where the expected values come from (never from make's own dependency output): the list of
 fragments is compared with the *.mk files of the tree (git-tracked, or found on disk without .git), and the objects a header must rebuild are
 the sources that include it, directly or through another header, found by reading their
-`#include "..."` lines here.
+`#include "..."` lines here. The public-header tests read every tool source's #include lines (a tool
+is any C source outside libpolvis/ and tests/unit/) and the -I/-isystem/-iquote folders of the compile
+lines of `make -n -B` (the programs, the unit and CLI test binaries, the fuzz replay drivers).
+
+Also the size limits of the hand-written C (tests c-sizes-measurer, c-sizes): c_sizes.py beside this file.
 
 Usage: check_build.py --make MAKE --build DIR --fragments 'a.mk b.mk' [--summary FILE] [-k PATTERN]
 Prints one line per test (PASS/FAIL name: reason) and ends with "build: N passed, N failed".
@@ -23,6 +27,9 @@ import re
 import shlex
 import subprocess
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import c_sizes  # noqa: E402  (tests/make/c_sizes.py: the size limits of the C code)
 
 ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
 # The what-if test runs for every header of the tree outside tests/ (found when the tests start), and
@@ -189,6 +196,263 @@ def header_test(header):
     return t
 
 
+# ---- The public header: the tools reach libpolvis through include/polvis.h only -------------------
+# The library's own code (libpolvis/: sources, internal headers, its benchmark and generators) and its
+# unit tests (tests/unit/) may use the internal headers; every other C source of the tree is a tool
+# (cli/, tools/common/, conformance/gen/, bench/, bindings/, tests/cli/, tests/fuzz/, tests/cxx/, ...).
+PUBLIC_HEADER = "include/polvis.h"
+LIB_DIR = "libpolvis"
+INTERNAL_USERS = ("libpolvis/", "tests/unit/")
+ANY_INCLUDE_RE = re.compile(r'^\s*#\s*include\s*["<]([^">]+)[">]', re.M)
+INC_OPTS = ("-I", "-isystem", "-iquote", "-idirafter")
+
+
+def tool_sources():
+    return [f for f in source_files() if not f.startswith(INTERNAL_USERS)]
+
+
+def test_tools_include_public_only(a):
+    """No tool source includes a file of libpolvis/ (by a path, or by the name of an internal header,
+    which only -Ilibpolvis would find); the public header is include/polvis.h."""
+    if not os.path.isfile(os.path.join(ROOT, PUBLIC_HEADER)):
+        raise Fail("%s is missing" % PUBLIC_HEADER)
+    internal = {os.path.basename(f) for f in source_files() if f.startswith(LIB_DIR + "/")}
+    bad, public = [], 0
+    tools = tool_sources()
+    for f in tools:
+        with open(os.path.join(ROOT, f), encoding="utf-8", errors="replace") as fh:
+            names = ANY_INCLUDE_RE.findall(fh.read())
+        for n in names:
+            here = os.path.normpath(os.path.join(os.path.dirname(f), n))
+            if here.split(os.sep)[0] == LIB_DIR or os.path.normpath(n).split(os.sep)[0] == LIB_DIR:
+                bad.append("%s includes %s (a file of %s/)" % (f, n, LIB_DIR))
+            elif os.path.basename(n) in internal and not os.path.exists(os.path.join(ROOT, here)):
+                bad.append("%s includes %s (an internal header of %s/)" % (f, n, LIB_DIR))
+            elif os.path.basename(n) == os.path.basename(PUBLIC_HEADER):
+                public += 1
+    if bad:
+        raise Fail("; ".join(bad) + "; use the public API of %s (or move shared tool code to tools/common/)"
+                   % PUBLIC_HEADER)
+    if not public:
+        raise Fail("no tool source includes polvis.h (test set-up is wrong)")
+    return "%d tool sources, %d include polvis.h, none a file of %s/" % (len(tools), public, LIB_DIR)
+
+
+def search_dirs(words):
+    """The folders of -I DIR / -IDIR / -isystem DIR / -iquote DIR / -idirafter DIR in a word list."""
+    out = []
+    for i, w in enumerate(words):
+        for o in INC_OPTS:
+            if w == o and i + 1 < len(words):
+                out.append(words[i + 1])
+            elif w.startswith(o) and len(w) > len(o):
+                out.append(w[len(o):])
+    return [os.path.normpath(d) for d in out]
+
+
+def is_lib_dir(d):
+    """Whether a search folder (relative to ROOT, or absolute) is libpolvis/ or inside it."""
+    rel = os.path.relpath(os.path.realpath(os.path.join(ROOT, d)), os.path.realpath(ROOT))
+    return rel == LIB_DIR or rel.startswith(LIB_DIR + os.sep)
+
+
+def make_vars(a, names):
+    """The values of make variables, by a dry run of a rule that echoes them."""
+    rule = "polvis-check-print-vars:" + "".join("\n\t@echo '%s=$(%s)'" % (n, n) for n in names)
+    rc, out = run_make(a.make, a.build, "--eval=" + rule, "polvis-check-print-vars")
+    if rc != 0:
+        raise Fail("printing %s failed: %s" % (" ".join(names), out.strip()[-300:]))
+    vals = {}
+    for line in out.splitlines():
+        m = re.match(r"^echo '([A-Z_]+)=(.*)'$", line.strip())
+        if m:
+            vals[m.group(1)] = m.group(2)
+    missing = [n for n in names if n not in vals]
+    if missing:
+        raise Fail("make did not print %s" % " ".join(missing))
+    return vals
+
+
+def test_tools_flags_public_only(a):
+    """The tools' flags (TOOL_FLAGS, and every compile line of a tool source in `make -n -B` of the
+    programs, the CLI test binaries and the fuzz replay drivers) have include/ and not libpolvis/ on the
+    search path; the library's lines have include/ too. Only the unit tests and the library's own
+    benchmark may add -Ilibpolvis."""
+    v = make_vars(a, ["TOOL_FLAGS", "CORE_FLAGS", "WASM_TOOL_FLAGS", "CLI_TEST_BINS", "LIB_BENCH"])
+    bad = []
+    for n in ("TOOL_FLAGS", "WASM_TOOL_FLAGS"):
+        dirs = search_dirs(v[n].split())
+        if any(is_lib_dir(d) for d in dirs):
+            bad.append("%s has %s/ on the search path: %s" % (n, LIB_DIR, v[n]))
+        if "include" not in dirs:
+            bad.append("%s lacks -Iinclude: %s" % (n, v[n]))
+    if "include" not in search_dirs(v["CORE_FLAGS"].split()):
+        bad.append("CORE_FLAGS lacks -Iinclude: %s" % v["CORE_FLAGS"])
+    rc, out = run_make(a.make, a.build, "-B", "all", "unit-tests", "fuzz-replay", v["LIB_BENCH"],
+                       *v["CLI_TEST_BINS"].split())
+    if rc != 0:
+        raise Fail("make -n -B all ... failed: %s" % out.strip()[-300:])
+    tools = set(tool_sources())
+    n_tool = n_lib = 0
+    for line in out.replace("\\\n", " ").splitlines():   # a recipe line may go on after a backslash
+        words = line.split()
+        srcs = [w for w in words if w.endswith((".c", ".cpp")) and os.path.isfile(os.path.join(ROOT, w))]
+        if not srcs or "-o" not in words:
+            continue
+        dirs = search_dirs(words)
+        if any(s in tools for s in srcs):
+            n_tool += 1
+            if any(is_lib_dir(d) for d in dirs):
+                bad.append("%s is compiled with %s/ on the search path" % (" ".join(srcs), LIB_DIR))
+            if "include" not in dirs:
+                bad.append("%s is compiled without -Iinclude" % " ".join(srcs))
+        elif all(s.startswith(LIB_DIR + "/") for s in srcs):
+            n_lib += 1
+            if "include" not in dirs:
+                bad.append("%s is compiled without -Iinclude" % " ".join(srcs))
+    if bad:
+        raise Fail("; ".join(bad[:6]) + ("; and %d more" % (len(bad) - 6) if len(bad) > 6 else ""))
+    if not n_tool or not n_lib:
+        raise Fail("found %d tool and %d library compile lines (test set-up is wrong)" % (n_tool, n_lib))
+    return "%d tool compile lines with -Iinclude and no %s/, %d library lines with -Iinclude" % (
+        n_tool, LIB_DIR, n_lib)
+
+
+# ---- One atomic-output writer: the files outside the tests that rename a file into place ------------
+# C: tools/common/tool_output.c, for every tool. Python: the installed package's writer (it cannot
+# import anything of the checkout) and the writer of the repository's scripts (which must not import
+# polvis: spec/worked_examples.py and conformance/adapters/independent.py are independent). JavaScript:
+# the conformance adapter of the JavaScript package (Node; it cannot call either). Shell and make
+# recipes (`mv x.tmp x`) are not counted.
+RENAMERS = {
+    "tools/common/tool_output.c": "C",
+    "bindings/python/polvis/png.py": "Python (the polvis package)",
+    "tools/common/tool_output.py": "Python (the repository's scripts)",
+    "conformance/adapters/polvis-js": "JavaScript (Node)",
+}
+RENAME_RE = {
+    "c": re.compile(r"\b(rename|renameat2?)\s*\("),
+    # os.*, shutil.move, pathlib's .rename( (str has none) and .replace( on a line that names a Path
+    "py": re.compile(r"\b(os\.(rename|renames|replace)|shutil\.move)\s*\(|\.rename\(|\bPath\b.*\.replace\("),
+    "js": re.compile(r"\b(renameSync|rename)\s*\("),
+}
+C_COMMENT_RE = re.compile(r"/\*.*?\*/|//[^\n]*|\"(?:\\.|[^\"\\\n])*\"", re.S)
+PY_COMMENT_RE = re.compile(r"#[^\n]*|\"\"\".*?\"\"\"|\'\'\'.*?\'\'\'", re.S)
+
+
+def script_language(path, text):
+    ext = os.path.splitext(path)[1]
+    if ext in (".c", ".h", ".cpp"):
+        return "c"
+    if ext == ".py":
+        return "py"
+    if ext in (".js", ".mjs", ".cjs"):
+        return "js"
+    first = text.split("\n", 1)[0]
+    if first.startswith("#!"):
+        if "python" in first:
+            return "py"
+        if "node" in first:
+            return "js"
+    return None
+
+
+def test_one_writer_per_language(a):
+    """The files outside the tests that call rename() (C), os.replace/os.rename/shutil.move (Python) or
+    fs.rename(Sync) (JavaScript) are exactly RENAMERS: one C file, one per Python distribution, one
+    JavaScript adapter. Any other output goes through one of them."""
+    try:
+        p = subprocess.run(["git", "ls-files"], cwd=ROOT, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL,
+                           universal_newlines=True)
+        files = p.stdout.split() if p.returncode == 0 and os.path.exists(os.path.join(ROOT, ".git")) else None
+    except OSError:
+        files = None
+    if files is None:
+        files = tree_files("")  # every file (the language is told by the suffix or the #! line)
+    found = {}
+    for f in files:
+        parts = f.split("/")
+        if "tests" in parts or "test" in parts or not os.path.isfile(os.path.join(ROOT, f)):
+            continue
+        try:
+            with open(os.path.join(ROOT, f), encoding="utf-8") as fh:
+                text = fh.read()
+        except (UnicodeDecodeError, OSError):
+            continue
+        lang = script_language(f, text)
+        if lang is None:
+            continue
+        code = (C_COMMENT_RE if lang in ("c", "js") else PY_COMMENT_RE).sub(" ", text)
+        m = RENAME_RE[lang].search(code)
+        if m:
+            found[f] = m.group(0).strip()
+    extra = sorted(set(found) - set(RENAMERS))
+    gone = sorted(set(RENAMERS) - set(found))
+    if extra:
+        raise Fail("rename into place outside the writers: %s; write through %s"
+                   % (", ".join("%s (%s)" % (f, found[f]) for f in extra),
+                      " or ".join(sorted(RENAMERS))))
+    if gone:
+        raise Fail("no rename found in %s (moved? update RENAMERS in this script)" % ", ".join(gone))
+    return "; ".join("%s: %s" % (RENAMERS[f], f) for f in sorted(RENAMERS, key=list(RENAMERS).index))
+
+
+def test_c_sizes_measurer(a):
+    """c_sizes.py on sources whose figures are known: braces in comments, literals and macros do not
+    count, names made by macros are found, and the limits are exactly 100 and 700 lines."""
+    import tempfile
+    src = ("/* a { comment */\n"                      # 1
+           "#define M(x) { x }\n"                     # 2
+           "static const int t[] = { 1, 2 };\n"       # 3
+           "struct s { int a; };\n"                   # 4
+           "int f(void)\n"                            # 5
+           "{\n"                                      # 6: f opens
+           "    const char *s = \"}{\\\"{\";\n"        # 7
+           "    char c = '{';\n"                      # 8
+           "    // }\n"                               # 9
+           "    return 0;\n"                          # 10
+           "}\n"                                      # 11: f closes, 6 lines
+           "int g(int a) TOOL_PRINTF(1, 2) { return a; }\n"  # 12: 1 line
+           "void POLVIS__K(h)(int x)\n"               # 13
+           "{\n"                                      # 14
+           "    if (x) {\n"                           # 15
+           "    }\n"                                  # 16
+           "}\n")                                     # 17: h, 4 lines
+    got = sorted((name, n, line) for n, name, line in c_sizes.functions(src))
+    want = [("f", 6, 6), ("g", 1, 12), ("h", 4, 14)]
+    if got != want:
+        raise Fail("functions of the sample: %s, expected %s" % (got, want))
+
+    def body(n):  # a function of exactly n lines from brace to brace (n + 1 with its signature)
+        return "int fn(void)\n{\n" + "    ;\n" * (n - 2) + "}\n"
+    cases = [("at-limits", {"a.c": body(100) + "\n" * (700 - 101)}, True),
+             ("function-101", {"a.c": body(101)}, False),
+             ("file-701", {"a.c": "\n" * 701}, False),
+             ("file-701-generated", {"a.c": "/* made by gen.py; do not edit */\n" + "\n" * 700}, True),
+             ("file-701-in-tests", {"tests/a.c": "\n" * 701}, True),
+             ("unbalanced", {"a.h": "int f(void) {\n"}, False)]
+    for name, files, ok_wanted in cases:
+        with tempfile.TemporaryDirectory() as d:
+            for f, text in files.items():
+                os.makedirs(os.path.dirname(os.path.join(d, f)), exist_ok=True)
+                with open(os.path.join(d, f), "w") as fh:
+                    fh.write(text)
+            ok, lines = c_sizes.check(root=d)
+        if ok != ok_wanted:
+            raise Fail("case %s: check says %s, expected %s: %s" % (name, ok, ok_wanted, "; ".join(lines)))
+    return "the sample measures %s; %d limit cases as expected" % (
+        ", ".join("%s() %d" % (n, k) for n, k, _ in got), len(cases))
+
+
+def test_c_sizes(a):
+    """The hand-written C of the tree outside tests/: functions <= 100 lines, files <= 700 lines
+    (tests/make/c_sizes.py; generated files and the public header aside)."""
+    ok, lines = c_sizes.check(top=3)
+    if not ok:
+        raise Fail("; ".join(lines[2:]) + " [" + "; ".join(lines[:2]) + "]")
+    return "; ".join(lines)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--make", default="make")
@@ -199,7 +463,12 @@ def main():
     a = ap.parse_args()
     tests = [("fragments-listed", test_fragments_listed),
              ("missing-fragment-is-error", test_missing_fragment_is_error),
-             ("deps-up-to-date", test_up_to_date)]
+             ("deps-up-to-date", test_up_to_date),
+             ("tools-include-public-only", test_tools_include_public_only),
+             ("tools-flags-public-only", test_tools_flags_public_only),
+             ("one-writer-per-language", test_one_writer_per_language),
+             ("c-sizes-measurer", test_c_sizes_measurer),
+             ("c-sizes", test_c_sizes)]
     headers = sorted(f for f in source_files() if f.endswith(".h") and not f.startswith("tests/"))
     tests += [("deps-" + h.replace("/", "-"), header_test(h)) for h in headers]
     if a.pattern:
