@@ -22,6 +22,28 @@ static uint64_t sat_mul(uint64_t a, uint64_t b)
     return (b != 0 && a > UINT64_MAX / b) ? UINT64_MAX : a * b;
 }
 
+uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers)
+{
+    size_t rowbytes;
+    uint32_t job_rows, ctx_max;
+    uint64_t rows, raw, full, run, jobs, first;
+    cli_png_job_geometry(width, &rowbytes, &job_rows, &ctx_max);
+    threads = threads < 1 ? 1 : threads > 64 ? 64 : threads; /* cli_png_set_threads' range */
+    writers = writers ? writers : 1u;
+    rows = (uint64_t)ctx_max + job_rows;
+    raw = 256u + rows * rowbytes;                                            /* a job being filled */
+    full = raw + rows * (rowbytes + 1) + (uint64_t)job_rows * (rowbytes + 1) * 9u / 8u + 256u; /* + filt, out */
+    run = 2u * (uint64_t)rowbytes + 1u + (300u << 10); /* running: two rows, deflate's state (256 KiB +) */
+    if (threads <= 1) /* each PNG fills one job; one is deflated at a time, in the calling thread */
+        return (uint64_t)writers * (1024u + (uint64_t)ctx_max * rowbytes + raw) + full + run;
+    /* The PNGs are opened one after another, so the first threads - 1 may keep threads + 1 jobs (the
+     * rows given while fewer were open), the others 2. At most threads + 1 run at once (the workers,
+     * and the caller waiting for the oldest). */
+    first = writers < threads - 1u ? writers : threads - 1u;
+    jobs = first * (threads + 1u) + (writers - first) * 2u;
+    return (uint64_t)writers * (1024u + (uint64_t)ctx_max * rowbytes) + jobs * full + (threads + 1u) * run;
+}
+
 /* bytes per sample of an OpenEXR pixel type (0 uint, 1 half, 2 float) */
 static uint64_t sample_bytes(int t)
 {

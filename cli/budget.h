@@ -41,6 +41,10 @@ int cli_budget_check(const cli_opts *o, const cli_source *src, const cli_plot *p
  * `whole` bytes held whatever the thread count, then one png_w x png_h PNG written. */
 int cli_budget_check_image(const cli_opts *o, const cli_source *src, uint64_t whole, uint64_t png_w,
                            uint64_t png_h, unsigned *threads);
+/* The most bytes the deflate jobs of `writers` PNGs of `width` pixels being written at the same time
+ * hold with `threads` threads (cli_png.h: the rows, filtered rows and output of each job in flight, and
+ * deflate's state while a job runs). */
+uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers);
 /* The one-line refusal: "LABEL: needs about N MiB of memory (WHAT), more than the limit of L MiB
  * (--max-memory; raise it with --max-memory NM)". */
 void cli_budget_refuse(const char *label, uint64_t need, uint64_t limit, const char *what);

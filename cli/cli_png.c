@@ -374,8 +374,7 @@ static int png_fail(cli_png *w, char *err, size_t err_size)
 
 /* ---- IDAT and IEND, written here (libpng writes the signature and the chunks before IDAT) ------- */
 
-/* The jobs of a PNG `width` pixels wide: rows per job, and context rows kept for the next job. */
-static void job_geometry(uint32_t width, size_t *rowbytes, uint32_t *job_rows, uint32_t *ctx_max)
+void cli_png_job_geometry(uint32_t width, size_t *rowbytes, uint32_t *job_rows, uint32_t *ctx_max)
 {
     size_t target = CLI_PNG_JOB_BYTES;
     *rowbytes = (size_t)width * 3;
@@ -383,33 +382,9 @@ static void job_geometry(uint32_t width, size_t *rowbytes, uint32_t *job_rows, u
     *ctx_max = (uint32_t)((32768 + *rowbytes) / (*rowbytes + 1)) + 1;
 }
 
-uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers)
-{
-    size_t rowbytes;
-    uint32_t job_rows, ctx_max;
-    uint64_t rows, raw, full, run, jobs, first;
-    job_geometry(width, &rowbytes, &job_rows, &ctx_max);
-    threads = threads < 1 ? 1 : threads > 64 ? 64 : threads;
-    writers = writers ? writers : 1u;
-    rows = (uint64_t)ctx_max + job_rows;
-    raw = sizeof(png_job) + rows * rowbytes;                                 /* a job being filled */
-    full = raw + rows * (rowbytes + 1) + (uint64_t)job_rows * (rowbytes + 1) * 9u / 8u + 256u; /* + filt, out */
-    run = 2u * (uint64_t)rowbytes + 1u + (300u << 10); /* running: tmp, zrow, deflate's state (256 KiB +) */
-    if (threads <= 1) /* each PNG fills one job; one is deflated at a time, in the calling thread */
-        return (uint64_t)writers * (sizeof(cli_png) + (uint64_t)ctx_max * rowbytes + raw) + full + run;
-    /* idat_submit keeps at most `limit` jobs pending after a submit, and one is being filled: limit =
-     * threads while fewer PNGs than threads are open, 1 from then on. The PNGs are opened one after
-     * another, so the first threads - 1 may keep threads + 1 jobs (rows given while they were fewer),
-     * the others 2. At most threads + 1 run at once (the workers, and the caller in pool_wait). */
-    first = writers < threads - 1u ? writers : threads - 1u;
-    jobs = first * (threads + 1u) + (writers - first) * 2u;
-    return (uint64_t)writers * (sizeof(cli_png) + (uint64_t)ctx_max * rowbytes) + jobs * full
-           + (threads + 1u) * run;
-}
-
 static int idat_setup(cli_png *w, uint32_t width, char *err, size_t err_size)
 {
-    job_geometry(width, &w->rowbytes, &w->job_rows, &w->ctx_max);
+    cli_png_job_geometry(width, &w->rowbytes, &w->job_rows, &w->ctx_max);
     w->tail = malloc((size_t)w->ctx_max * (w->rowbytes ? w->rowbytes : 1));
     w->adler = 1L;
     if (!w->tail) {

@@ -36,10 +36,12 @@ typedef struct cli_png cli_png;
  * count, and up to `threads` jobs of each PNG are deflated at the same time. */
 /* Threads deflating PNG jobs (process-wide; 1: in the calling thread). Call before the first PNG. */
 void cli_png_set_threads(unsigned threads);
-/* The most bytes the jobs of `writers` PNGs of `width` pixels being written at the same time hold with
- * `threads` threads (the rows, filtered rows and deflate output of each job in flight, deflate's state):
- * for the memory budget (budget.c). */
-uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers);
+/* The jobs of a PNG `width` pixels wide: bytes per row, rows per job, context rows kept for the next
+ * job (the previous row and a 32 KiB dictionary). Each job holds (ctx_max + job_rows) rows, as many
+ * filtered rows (plus the filter byte each) and its deflate output; budget.c counts them (cli_png_memory). */
+void cli_png_job_geometry(uint32_t width, size_t *rowbytes, uint32_t *job_rows, uint32_t *ctx_max);
+/* Jobs in flight (idat_submit): with one thread, the one being filled; else at most `limit` pending after
+ * a submit plus the one being filled, limit = threads while fewer PNGs than threads are open, else 1. */
 /* zlib level 0..9 of later PNGs. */
 void cli_png_set_level(int level);
 
