@@ -279,8 +279,7 @@ static void pool_submit(png_job *j)
 /* Waits for a job; runs it here when no worker has taken it yet. */
 static void pool_wait(png_job *j)
 {
-    if (j->state == 2)
-        return;
+    /* j->state is written by the workers under pool.mu: read it under the mutex too (make tsan) */
     pthread_mutex_lock(&pool.mu);
     if (j->state == 0) {
         png_job **pp = &pool.head, *prev = NULL;
@@ -375,12 +374,17 @@ static int png_fail(cli_png *w, char *err, size_t err_size)
 
 /* ---- IDAT and IEND, written here (libpng writes the signature and the chunks before IDAT) ------- */
 
-static int idat_setup(cli_png *w, uint32_t width, char *err, size_t err_size)
+void cli_png_job_geometry(uint32_t width, size_t *rowbytes, uint32_t *job_rows, uint32_t *ctx_max)
 {
     size_t target = CLI_PNG_JOB_BYTES;
-    w->rowbytes = (size_t)width * 3;
-    w->job_rows = (uint32_t)(w->rowbytes >= target ? 1 : target / w->rowbytes);
-    w->ctx_max = (uint32_t)((32768 + w->rowbytes) / (w->rowbytes + 1)) + 1;
+    *rowbytes = (size_t)width * 3;
+    *job_rows = (uint32_t)(*rowbytes >= target ? 1 : target / (*rowbytes ? *rowbytes : 1));
+    *ctx_max = (uint32_t)((32768 + *rowbytes) / (*rowbytes + 1)) + 1;
+}
+
+static int idat_setup(cli_png *w, uint32_t width, char *err, size_t err_size)
+{
+    cli_png_job_geometry(width, &w->rowbytes, &w->job_rows, &w->ctx_max);
     w->tail = malloc((size_t)w->ctx_max * (w->rowbytes ? w->rowbytes : 1));
     w->adler = 1L;
     if (!w->tail) {
