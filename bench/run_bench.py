@@ -181,7 +181,10 @@ def main():
                              [B.cli, "-q", "-j" + j, "--mode", "dop", "@" + lst, "-o", os.path.join(fout, "{stem}.png")])
         # one floor-decode process over every frame: its wall time (it prints one line per file)
         fl = B.timed("floor decode, back to back", "%d x 64x48" % n_frames, j, [B.dec, "-j" + j] + names)[0]
-        frames.append((j, w, fl))
+        # and the encode floor over the PNGs polvis-c wrote (the time it prints: encoding only, to /dev/null)
+        pngs = [os.path.join(fout, "f%04d.png" % i) for i in range(n_frames)]
+        fe = B.floor_seconds(B.timed("floor encode, back to back", "%d x 64x48" % n_frames, j, [B.enc, "-j" + j] + pngs)[3])
+        frames.append((j, w, fl, fe))
 
     total = time.perf_counter() - t_start
     report(a, B, m, version, e2e, mitsuba, rss, frames, total)
@@ -243,14 +246,21 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
     L.append("")
     L.append("## Many frames (64x48, 4-channel ZIP, one @list)")
     L.append("")
-    L.append("| -j | frames | polvis-c s | frames/s | floor decode back to back s (one process) | throughput vs floor |")
-    L.append("|---|---|---|---|---|---|")
-    for j, w, fl in frames:
+    L.append("| -j | frames | polvis-c s | frames/s | floor decode back to back s (one process) | throughput vs decode floor "
+             "| floor encode back to back s | throughput vs decode + encode floor |")
+    L.append("|---|---|---|---|---|---|---|---|")
+    for j, w, fl, fe in frames:
         nf = 100 if a.quick else 1000
-        L.append("| %s | %d | %.3f | %.0f | %.3f | %.2fx |" % (j, nf, w, nf / w, fl, fl / w))
+        L.append("| %s | %d | %.3f | %.0f | %.3f | %.2fx | %.3f | %.2fx |" % (j, nf, w, nf / w, fl, fl / w, fe, (fl + fe) / w))
     L.append("")
     L.append("Target: >= 0.8x the decode floor's throughput: %s (at -j2 %.2fx)." %
              ("met" if frames[-1][2] / frames[-1][1] >= 0.8 else "missed", frames[-1][2] / frames[-1][1]))
+    L.append("")
+    L.append("The decode floor of this target decodes and writes nothing; polvis-c also shades, encodes and")
+    L.append("writes each frame's PNG (a temporary file, fsync, rename: one fsync per frame). For these small")
+    L.append("frames the encode floor alone costs about as much as the decode floor, so even a polvis-c with")
+    L.append("no cost of its own would reach only decode / (decode + encode) of the decode floor's throughput;")
+    L.append("the last column is the comparison with both floors (still without the files' fsync).")
     L.append("")
     L.append("## Commands")
     L.append("")

@@ -1,12 +1,15 @@
 /* frames.c - many inputs in one run of polvis-c (see cli.h): `polvis-c --mode dop a.exr b.exr -o
  * 'out/{stem}.{mode}.{overlay}.png'`, `polvis-c --all @frames.txt -o out/`.
  *
- * Each frame runs in a child process (fork) doing exactly what a run with that one input would do, so
- * a frame that fails (or crashes) cannot disturb the others: its one-line error names its file, the
- * others finish, and the exit status is the largest of the frames' statuses. -j N runs up to N frames
- * at a time (each with N / running threads, at least 1). A progress line is drawn on stderr when stderr
- * is a terminal (and not -q). Nothing here distributes work to other machines: see polvis-c(1) for GNU
- * parallel and a SLURM array job.
+ * Frames run in worker processes (fork), each doing for its frame exactly what a run with that one
+ * input would do, so a frame that fails (or crashes) cannot disturb the others: its one-line error names
+ * its file, the others finish, and the exit status is the largest of the frames' statuses. -j N runs up
+ * to N workers (each with N / workers threads, at least 1). A worker runs one frame at a time, told
+ * which over a socket pair, and answers with the frame's status; it runs the next frame it is given
+ * while its frames succeed, so that 1000 small frames do not cost 1000 fork/exit/page-fault rounds
+ * (issue 11), and exits after a frame that failed, to be replaced by a fresh process. A progress line
+ * is drawn on stderr when stderr is a terminal (and not -q). Nothing here distributes work to other
+ * machines: see polvis-c(1) for GNU parallel and a SLURM array job.
  */
 #include "cli.h"
 
@@ -15,9 +18,11 @@
 #include "outputs.h"
 
 #include <errno.h>
+#include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/socket.h>
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -270,14 +275,269 @@ static int is_argv_name(const cli_opts *o, const char *s)
     return 0;
 }
 
+/* One worker process: pid, the parent's end of its socket pair, the frame it runs (busy). */
+typedef struct worker {
+    pid_t pid;
+    int fd;
+    int busy;
+    size_t frame;
+} worker;
+
+/* The state of a run over many frames. w[i].pid == g_children[i] (the signal handler's copy). */
+typedef struct farm {
+    const cli_opts *o;
+    frame *fr;
+    size_t n, next, done, failed;
+    unsigned max_run, per, alive;
+    int worst, tty;
+    worker *w;            /* max_run slots */
+    struct pollfd *pfd;   /* max_run */
+    unsigned *pslot;      /* pfd[k] belongs to w[pslot[k]] */
+} farm;
+
+static int send_all(int fd, const void *p, size_t len)
+{
+    const char *c = p;
+    while (len > 0) {
+        ssize_t r = send(fd, c, len, MSG_NOSIGNAL);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r <= 0)
+            return -1;
+        c += r;
+        len -= (size_t)r;
+    }
+    return 0;
+}
+
+/* A worker's life: read a frame index, run the frame, answer its status (one byte); the parent closing
+ * the socket ends it. After a failed frame it exits (the parent starts a fresh worker for the next). */
+static void worker_main(const farm *f, int fd)
+{
+    memset(g_children, 0, sizeof g_children);
+    cli_catch_stop_signals(cli_signal_abort_outputs); /* what main() installs */
+    for (;;) {
+        size_t k;
+        unsigned char b;
+        ssize_t r = recv(fd, &k, sizeof k, MSG_WAITALL);
+        if (r < 0 && errno == EINTR)
+            continue;
+        if (r != (ssize_t)sizeof k || k >= f->n)
+            _exit(0);
+        b = (unsigned char)(run_one(f->o, &f->fr[k], f->per) & 0xff);
+        if (send_all(fd, &b, 1) != 0 || b != 0)
+            _exit(b);
+    }
+}
+
+/* Starts the worker of slot s. 0, or -1 with errno (no socket pair, no process). */
+static int worker_start(farm *f, unsigned s)
+{
+    int sv[2];
+    pid_t pid;
+    unsigned i;
+    if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv) != 0)
+        return -1;
+    fflush(stdout);
+    fflush(stderr);
+    pid = fork();
+    if (pid < 0) {
+        int e = errno;
+        close(sv[0]);
+        close(sv[1]);
+        errno = e;
+        return -1;
+    }
+    if (pid == 0) {
+        for (i = 0; i < f->max_run; i++) /* the other workers' sockets: their EOF must reach them */
+            if (f->w[i].pid > 0)
+                close(f->w[i].fd);
+        close(sv[0]);
+        worker_main(f, sv[1]);
+    }
+    close(sv[1]);
+    f->w[s].pid = pid;
+    f->w[s].fd = sv[0];
+    f->w[s].busy = 0;
+    g_children[s] = pid;
+    f->alive++;
+    return 0;
+}
+
+/* Closes slot s's socket and reaps its process; returns the wait status. */
+static int worker_end(farm *f, unsigned s)
+{
+    int ws = 0;
+    close(f->w[s].fd);
+    while (waitpid(f->w[s].pid, &ws, 0) < 0 && errno == EINTR)
+        ;
+    f->w[s].pid = 0;
+    f->w[s].busy = 0;
+    g_children[s] = 0;
+    f->alive--;
+    return ws;
+}
+
+static void frame_finished(farm *f, size_t k, int status)
+{
+    f->fr[k].status = status;
+    f->done++;
+    if (status) {
+        f->failed++;
+        if (status > f->worst)
+            f->worst = status;
+    }
+    if (f->tty)
+        progress(f->done, f->n, f->failed, f->done == f->n);
+}
+
+/* Gives every idle worker the next frame, starting workers up to max_run; with no frame left, ends the
+ * idle workers. A frame for which no process can be started (and none runs) fails. */
+static void farm_fill(farm *f)
+{
+    unsigned s;
+    for (s = 0; s < f->max_run; s++) {
+        worker *w = &f->w[s];
+        if (w->pid > 0 && w->busy)
+            continue;
+        if (f->next >= f->n) {
+            if (w->pid > 0)
+                worker_end(f, s);
+            continue;
+        }
+        if (w->pid <= 0 && worker_start(f, s) != 0) {
+            if (f->alive > 0)
+                return; /* try again when one ends */
+            tool_error(f->fr[f->next].input, "cannot start a process: %s", strerror(errno));
+            frame_finished(f, f->next++, TOOL_EXIT_INTERNAL);
+            s--; /* this slot again, for the next frame */
+            continue;
+        }
+        if (send_all(w->fd, &f->next, sizeof f->next) != 0) {
+            worker_end(f, s); /* it died meanwhile: the frame stays for the next worker */
+            continue;
+        }
+        w->busy = 1;
+        w->frame = f->next++;
+    }
+}
+
+/* Slot s's socket is readable: the status of its frame, or its end (EOF). */
+static void farm_answer(farm *f, unsigned s)
+{
+    worker *w = &f->w[s];
+    unsigned char b;
+    ssize_t r;
+    while ((r = recv(w->fd, &b, 1, 0)) < 0 && errno == EINTR)
+        ;
+    if (r == 1 && w->busy) {
+        size_t k = w->frame;
+        w->busy = 0;
+        if (b != 0)
+            worker_end(f, s); /* it exits after a failed frame */
+        frame_finished(f, k, b);
+        return;
+    }
+    if (w->busy) { /* died while running its frame */
+        size_t k = w->frame;
+        int ws = worker_end(f, s);
+        if (WIFEXITED(ws) && WEXITSTATUS(ws)) {
+            frame_finished(f, k, WEXITSTATUS(ws));
+            return;
+        }
+        if (f->tty)
+            fputc('\n', stderr);
+        tool_error(f->fr[k].input, "the frame's process ended by signal %d", WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
+        frame_finished(f, k, TOOL_EXIT_INTERNAL);
+        return;
+    }
+    worker_end(f, s); /* an idle worker ended (a stop signal) */
+}
+
+/* Waits until a worker answers or ends. -1 on an error other than EINTR. */
+static int farm_wait(farm *f)
+{
+    unsigned s, k = 0;
+    int r;
+    for (s = 0; s < f->max_run; s++)
+        if (f->w[s].pid > 0) {
+            f->pfd[k].fd = f->w[s].fd;
+            f->pfd[k].events = POLLIN;
+            f->pfd[k].revents = 0;
+            f->pslot[k++] = s;
+        }
+    r = poll(f->pfd, k, -1);
+    if (r < 0)
+        return errno == EINTR ? 0 : -1;
+    for (s = 0; s < k; s++)
+        if (f->pfd[s].revents)
+            farm_answer(f, f->pslot[s]);
+    return 0;
+}
+
+static int farm_init(farm *f, const cli_opts *o, frame *fr, size_t n)
+{
+    memset(f, 0, sizeof *f);
+    f->o = o;
+    f->fr = fr;
+    f->n = n;
+    f->tty = !o->quiet && isatty(2);
+    f->max_run = o->threads < n ? o->threads : (unsigned)n;
+    if (f->max_run > FRAME_MAX_RUNNING)
+        f->max_run = FRAME_MAX_RUNNING;
+    if (f->max_run < 1)
+        f->max_run = 1;
+    f->per = o->threads / f->max_run ? o->threads / f->max_run : 1;
+    f->w = calloc(f->max_run, sizeof *f->w);
+    f->pfd = calloc(f->max_run, sizeof *f->pfd);
+    f->pslot = calloc(f->max_run, sizeof *f->pslot);
+    if (!f->w || !f->pfd || !f->pslot) {
+        free(f->w);
+        free(f->pfd);
+        free(f->pslot);
+        tool_error(NULL, "out of memory");
+        return TOOL_EXIT_INTERNAL;
+    }
+    return 0;
+}
+
+/* Runs the frames in worker processes; returns the largest status (a stop signal is raised again). */
+static int farm_run(const cli_opts *o, frame *fr, size_t n)
+{
+    farm f;
+    int st = farm_init(&f, o, fr, n);
+    if (st)
+        return st;
+    cli_catch_stop_signals(on_frame_signal);
+    fflush(stdout);
+    fflush(stderr);
+    if (f.tty)
+        progress(0, n, 0, 0);
+    for (;;) {
+        if (!g_stop)
+            farm_fill(&f);
+        if (f.alive == 0 || farm_wait(&f) != 0)
+            break;
+    }
+    free(f.w);
+    free(f.pfd);
+    free(f.pslot);
+    if (g_stop) {
+        if (f.tty)
+            fputc('\n', stderr);
+        signal(g_stop, SIG_DFL);
+        raise(g_stop);
+    }
+    if (f.failed)
+        tool_error(NULL, "%zu of %zu frames failed", f.failed, n);
+    return f.worst;
+}
+
 int cli_run_frames(const cli_opts *o)
 {
     frame *fr = NULL;
-    size_t n = 0, next = 0, done = 0, failed = 0, i;
-    unsigned running = 0, max_run, per;
-    int st, worst = 0, tty = !o->quiet && isatty(2);
-    pid_t pids[FRAME_MAX_RUNNING];
-    size_t idx[FRAME_MAX_RUNNING];
+    size_t n = 0, i;
+    int st;
 
     if (o->stats || o->info || o->maps || o->demo || o->demo_exr)
         return cli_usage_error("several inputs (or @LIST, or an -o pattern) go with --mode and --all only");
@@ -286,97 +546,10 @@ int cli_run_frames(const cli_opts *o)
     st = build_frames(o, &fr, &n);
     if (st)
         return st;
-    if (n == 1) { /* one frame: no child process */
+    if (n == 1) /* one frame: no child process */
         st = run_one(o, &fr[0], o->threads);
-        goto out;
-    }
-    max_run = o->threads < n ? o->threads : (unsigned)n;
-    if (max_run > FRAME_MAX_RUNNING)
-        max_run = FRAME_MAX_RUNNING;
-    if (max_run < 1)
-        max_run = 1;
-    per = o->threads / max_run ? o->threads / max_run : 1;
-    cli_catch_stop_signals(on_frame_signal);
-    fflush(stdout);
-    fflush(stderr);
-    if (tty)
-        progress(0, n, 0, 0);
-    while (done < n) {
-        while (!g_stop && running < max_run && next < n) {
-            pid_t pid = fork();
-            if (pid < 0) {
-                if (running > 0)
-                    break; /* try again when one ends */
-                tool_error(fr[next].input, "cannot start a process: %s", strerror(errno));
-                fr[next].status = TOOL_EXIT_INTERNAL;
-                failed++;
-                done++;
-                next++;
-                continue;
-            }
-            if (pid == 0) {
-                memset(g_children, 0, sizeof g_children);
-                cli_catch_stop_signals(cli_signal_abort_outputs); /* what main() installs */
-                _exit(run_one(o, &fr[next], per) & 0xff);
-            }
-            for (i = 0; i < FRAME_MAX_RUNNING && g_children[i] > 0; i++)
-                ;
-            g_children[i] = pid;
-            pids[i] = pid;
-            idx[i] = next;
-            running++;
-            next++;
-        }
-        if (running == 0) {
-            if (g_stop)
-                break;
-            continue;
-        }
-        {
-            int ws;
-            pid_t pid = waitpid(-1, &ws, 0);
-            if (pid < 0) {
-                if (errno == EINTR)
-                    continue;
-                break;
-            }
-            for (i = 0; i < FRAME_MAX_RUNNING; i++)
-                if (g_children[i] == pid)
-                    break;
-            if (i == FRAME_MAX_RUNNING)
-                continue;
-            g_children[i] = 0;
-            running--;
-            done++;
-            if (WIFEXITED(ws)) {
-                fr[idx[i]].status = WEXITSTATUS(ws);
-            } else {
-                fr[idx[i]].status = TOOL_EXIT_INTERNAL;
-                if (tty)
-                    fputc('\n', stderr);
-                tool_error(fr[idx[i]].input, "the frame's process ended by signal %d",
-                           WIFSIGNALED(ws) ? WTERMSIG(ws) : 0);
-            }
-            (void)pids;
-            if (fr[idx[i]].status) {
-                failed++;
-                if (fr[idx[i]].status > worst)
-                    worst = fr[idx[i]].status;
-            }
-            if (tty)
-                progress(done, n, failed, done == n);
-        }
-    }
-    if (g_stop) {
-        if (tty)
-            fputc('\n', stderr);
-        signal(g_stop, SIG_DFL);
-        raise(g_stop);
-    }
-    if (failed)
-        tool_error(NULL, "%zu of %zu frames failed", failed, n);
-    st = worst;
-out:
+    else
+        st = farm_run(o, fr, n);
     for (i = 0; i < n; i++) {
         if (!is_argv_name(o, fr[i].input))
             free((void *)fr[i].input);

@@ -2997,6 +2997,15 @@ def t_frames_bad(c):
     check(sorted(os.listdir(out)) == ["a.png", "b.png", "c.png", "d.png"], "outputs: %r" % sorted(os.listdir(out)))
     for n in ("a", "b", "c", "d"):
         expect_image(read_png(os.path.join(out, n + ".png")), w, h, fn, "float", "dop")
+    # -j1: one worker runs a and b, ends after the broken frame; a new one runs c and d
+    out1 = os.path.join(d, "out1")
+    os.makedirs(out1)
+    rc, _, err = c.pv("--mode", "dop", "-j", "1", *paths, "-o", os.path.join(out1, "{stem}.png"))
+    check(rc == 2 and "1 of 5 frames failed" in err, "-j1: exit %d: %s" % (rc, err.strip()))
+    check(sorted(os.listdir(out1)) == ["a.png", "b.png", "c.png", "d.png"], "-j1 outputs: %r" % sorted(os.listdir(out1)))
+    for n in ("a", "b", "c", "d"):
+        check(read_png(os.path.join(out1, n + ".png")).data == read_png(os.path.join(out, n + ".png")).data,
+              "-j1 %s.png differs from -j2" % n)
     # the largest status wins: an output error (4) beats the input error (2)
     rc, _, err = c.pv("--mode", "dop", "-j", "2", paths[2], paths[0],
                       "-o", os.path.join(d, "missing-dir", "{stem}.png"))
