@@ -167,6 +167,8 @@ static void job_run(png_job *j)
         filter_adaptive(j->raw + r * n, r == 0 ? zrow : j->raw + (r - 1) * n, n, j->filt + r * (n + 1), tmp);
     free(tmp);
     free(zrow);
+    free(j->raw); /* filtered (the next job's context was copied at submit): a waiting job keeps only out */
+    j->raw = NULL;
     memset(&zs, 0, sizeof zs);
     if (deflateInit2(&zs, j->level, Z_DEFLATED, -15, 8, Z_FILTERED) != Z_OK) {
         j->failed = 1;
@@ -202,6 +204,8 @@ static void job_run(png_job *j)
     j->out_len = j->out_cap - zs.avail_out;
     deflateEnd(&zs);
     j->adler = adler32(1L, j->filt + (size_t)j->ctx_rows * (n + 1), (uInt)j->filt_len);
+    free(j->filt);
+    j->filt = NULL;
 }
 
 static void *pool_worker(void *arg)

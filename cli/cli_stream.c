@@ -45,6 +45,11 @@ typedef struct stream_engine {
     char err[512];
 } stream_engine;
 
+uint32_t cli_stream_window(unsigned threads)
+{
+    return (threads < 1 ? 1u : threads) + 1u;
+}
+
 unsigned cli_online_cpus(void)
 {
     long n = sysconf(_SC_NPROCESSORS_ONLN);
@@ -192,7 +197,7 @@ int cli_stream_run(const cli_producer *producer, const cli_stream_ops *ops, unsi
     e.total = (uint32_t)(((uint64_t)producer->height + producer->band_rows - 1) / producer->band_rows);
     if (threads < 1)
         threads = 1;
-    w = threads * 2u;
+    w = cli_stream_window(threads);
     if (w > e.total)
         w = e.total;
     e.window = w;

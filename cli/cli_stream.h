@@ -51,6 +51,11 @@ typedef struct cli_stream_ops {
 int cli_stream_run(const cli_producer *producer, const cli_stream_ops *ops, unsigned threads,
                    char *err, size_t err_size);
 
+/* The bands in flight with `threads` threads (before the cap at the band count): threads + 1, i.e. one
+ * band per thread being decoded and one being consumed by the sinks (2 with one thread). Each band holds
+ * a decode buffer, its reduced pixels and every plot's rows, so this is most of polvis-c's memory. */
+uint32_t cli_stream_window(unsigned threads);
+
 /* Number of online processors (>= 1). */
 unsigned cli_online_cpus(void);
 
