@@ -198,8 +198,8 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
              % (" QUICK=1" if a.quick else "", time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())))
     L.append("ratios compare runs made a few seconds apart. No test times anything.")
     L.append("")
-    L.append("Machine: %s, %s online processors, Linux %s; load average at the start %s." %
-             (m["cpu"], m["cores"], m["kernel"], m["load"]))
+    L.append("Machine: %s, %s online processors, Linux %s; load average at the start %s, at the end %s." %
+             (m["cpu"], m["cores"], m["kernel"], m["load"], " ".join("%.2f" % x for x in os.getloadavg())))
     L.append("Versions: " + "; ".join(version) + ".")
     if os.getloadavg()[0] > (m["cores"] or 1) or float(m["load"].split()[0]) > (m["cores"] or 1):
         L.append("")
@@ -216,7 +216,8 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
         worst = max(worst, ratio)
         L.append("| %s | %s | %s | %.3f | %.0f | %.3f | %.3f | %.2f |" % (name, j, act, w, r, d, e, ratio))
     L.append("")
-    L.append("Target: end to end <= 1.15x the floor: %s (worst %.2fx)." % ("met" if worst <= 1.15 else "missed", worst))
+    L.append("Target: end to end <= 1.15x the floor: %s (worst %.2fx%s)." % ("met" if worst <= 1.15 else "missed", worst,
+             "" if worst <= 1.15 else ", %.0f %% over" % (100 * (worst / 1.15 - 1))))
     L.append("")
     L.append("## Mitsuba 3's polvis.py (conformance/adapters/mitsuba_polvis.py)")
     L.append("")
@@ -227,9 +228,10 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
         L.append("| run | polvis-c -j2 s | Mitsuba s | Mitsuba peak RSS MiB | speed-up | target |")
         L.append("|---|---|---|---|---|---|")
         L.append("| one plot (dop) | %.3f | %.3f | %.0f | %.2fx | 3x: %s |" %
-                 (ours1, t1, r1, t1 / ours1, "met" if t1 / ours1 >= 3 else "missed"))
+                 (ours1, t1, r1, t1 / ours1, "met" if t1 / ours1 >= 3 else "missed (%.0f %% short)" % (100 * (1 - t1 / ours1 / 3))))
         L.append("| --all vs 3 Mitsuba runs (4 modes each) | %.3f | %.3f | %.0f | %.2fx | 8x: %s |" %
-                 (oursall, tall, rall, tall / oursall, "met" if tall / oursall >= 8 else "missed"))
+                 (oursall, tall, rall, tall / oursall, "met" if tall / oursall >= 8 else
+                  "missed (%.0f %% short)" % (100 * (1 - tall / oursall / 8))))
     else:
         L.append("Not measured: no Python with `mitsuba` was given (`make bench` passes .venv's python after")
         L.append("trying to install mitsuba==3.9.1 there; the install failed or was skipped).")
@@ -243,6 +245,9 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
     mx = max(r for _, _, _, r, _ in rss)
     L.append("")
     L.append("Target: peak RSS <= 64 MiB: %s (largest %.0f MiB)." % ("met" if mx <= 64 else "missed", mx))
+    mxa = max(r for n, j, act, w, r, d, e in e2e)
+    L.append("With --all (the end-to-end table), the largest peak RSS is %.0f MiB: %s." %
+             (mxa, "within 64 MiB" if mxa <= 64 else "over 64 MiB (see the notes below the tables)"))
     L.append("")
     L.append("## Many frames (64x48, 4-channel ZIP, one @list)")
     L.append("")
