@@ -15,6 +15,7 @@ import platform
 import shlex
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -22,14 +23,19 @@ ROOT = os.path.dirname(HERE)
 
 
 def run(argv, out=None):
-    """Runs argv; returns (wall s, cpu s, peak RSS MiB). Fails on a non-zero exit."""
-    t0 = time.perf_counter()
-    p = subprocess.Popen(argv, stdout=subprocess.PIPE if out is None else out, stderr=subprocess.PIPE)
-    _, status, ru = os.wait4(p.pid, 0)
-    wall = time.perf_counter() - t0
-    p.returncode = os.waitstatus_to_exitcode(status)
-    so = p.stdout.read().decode(errors="replace") if p.stdout else ""
-    se = p.stderr.read().decode(errors="replace")
+    """Runs argv; returns (wall s, cpu s, peak RSS MiB, stdout). Fails on a non-zero exit. stdout and
+    stderr go to temporary files, not pipes: a program that prints more than a pipe holds (the decode
+    floor prints a line per file: 1000 frames) would block while we wait for it in wait4."""
+    with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
+        t0 = time.perf_counter()
+        p = subprocess.Popen(argv, stdout=fo if out is None else out, stderr=fe)
+        _, status, ru = os.wait4(p.pid, 0)
+        wall = time.perf_counter() - t0
+        p.returncode = os.waitstatus_to_exitcode(status)
+        fo.seek(0)
+        fe.seek(0)
+        so = fo.read().decode(errors="replace") if out is None else ""
+        se = fe.read().decode(errors="replace")
     if p.returncode != 0:
         sys.exit("bench: %s: exit %d: %s" % (" ".join(argv), p.returncode, se.strip()[:400]))
     return wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, so
