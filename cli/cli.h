@@ -6,7 +6,7 @@
  *   options.c   the option table: parsing, the --help text, the checks of combinations
  *   source.c    the input: an EXR part or the demo scene, its layout and band producer
  *   render.c    --mode / --all / --demo: the two streaming passes and the hints
- *   frames.c    several inputs, @LIST, -o patterns: one child process per frame
+ *   frames.c    several inputs, @LIST, -o patterns: frames in -j worker processes (fork)
  *   compose.c   one output PNG: plot rows, optional label strip and legend, contact sheet tile
  *   outputs.c   the table of outputs (modes, compositions, titles, file names), keys and sheet files
  *   stats.c     --stats: DOP histogram and the JSON writer
