@@ -15,6 +15,7 @@ import platform
 import shlex
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -22,14 +23,19 @@ ROOT = os.path.dirname(HERE)
 
 
 def run(argv, out=None):
-    """Runs argv; returns (wall s, cpu s, peak RSS MiB). Fails on a non-zero exit."""
-    t0 = time.perf_counter()
-    p = subprocess.Popen(argv, stdout=subprocess.PIPE if out is None else out, stderr=subprocess.PIPE)
-    _, status, ru = os.wait4(p.pid, 0)
-    wall = time.perf_counter() - t0
-    p.returncode = os.waitstatus_to_exitcode(status)
-    so = p.stdout.read().decode(errors="replace") if p.stdout else ""
-    se = p.stderr.read().decode(errors="replace")
+    """Runs argv; returns (wall s, cpu s, peak RSS MiB, stdout). Fails on a non-zero exit. stdout and
+    stderr go to temporary files, not pipes: a program that prints more than a pipe holds (the decode
+    floor prints a line per file: 1000 frames) would block while we wait for it in wait4."""
+    with tempfile.TemporaryFile() as fo, tempfile.TemporaryFile() as fe:
+        t0 = time.perf_counter()
+        p = subprocess.Popen(argv, stdout=fo if out is None else out, stderr=fe)
+        _, status, ru = os.wait4(p.pid, 0)
+        wall = time.perf_counter() - t0
+        p.returncode = os.waitstatus_to_exitcode(status)
+        fo.seek(0)
+        fe.seek(0)
+        so = fo.read().decode(errors="replace") if out is None else ""
+        se = fe.read().decode(errors="replace")
     if p.returncode != 0:
         sys.exit("bench: %s: exit %d: %s" % (" ".join(argv), p.returncode, se.strip()[:400]))
     return wall, ru.ru_utime + ru.ru_stime, ru.ru_maxrss / 1024.0, so
@@ -181,7 +187,10 @@ def main():
                              [B.cli, "-q", "-j" + j, "--mode", "dop", "@" + lst, "-o", os.path.join(fout, "{stem}.png")])
         # one floor-decode process over every frame: its wall time (it prints one line per file)
         fl = B.timed("floor decode, back to back", "%d x 64x48" % n_frames, j, [B.dec, "-j" + j] + names)[0]
-        frames.append((j, w, fl))
+        # and the encode floor over the PNGs polvis-c wrote (the time it prints: encoding only, to /dev/null)
+        pngs = [os.path.join(fout, "f%04d.png" % i) for i in range(n_frames)]
+        fe = B.floor_seconds(B.timed("floor encode, back to back", "%d x 64x48" % n_frames, j, [B.enc, "-j" + j] + pngs)[3])
+        frames.append((j, w, fl, fe))
 
     total = time.perf_counter() - t_start
     report(a, B, m, version, e2e, mitsuba, rss, frames, total)
@@ -195,8 +204,8 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
              % (" QUICK=1" if a.quick else "", time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())))
     L.append("ratios compare runs made a few seconds apart. No test times anything.")
     L.append("")
-    L.append("Machine: %s, %s online processors, Linux %s; load average at the start %s." %
-             (m["cpu"], m["cores"], m["kernel"], m["load"]))
+    L.append("Machine: %s, %s online processors, Linux %s; load average at the start %s, at the end %s." %
+             (m["cpu"], m["cores"], m["kernel"], m["load"], " ".join("%.2f" % x for x in os.getloadavg())))
     L.append("Versions: " + "; ".join(version) + ".")
     if os.getloadavg()[0] > (m["cores"] or 1) or float(m["load"].split()[0]) > (m["cores"] or 1):
         L.append("")
@@ -213,7 +222,8 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
         worst = max(worst, ratio)
         L.append("| %s | %s | %s | %.3f | %.0f | %.3f | %.3f | %.2f |" % (name, j, act, w, r, d, e, ratio))
     L.append("")
-    L.append("Target: end to end <= 1.15x the floor: %s (worst %.2fx)." % ("met" if worst <= 1.15 else "missed", worst))
+    L.append("Target: end to end <= 1.15x the floor: %s (worst %.2fx%s)." % ("met" if worst <= 1.15 else "missed", worst,
+             "" if worst <= 1.15 else ", %.0f %% over" % (100 * (worst / 1.15 - 1))))
     L.append("")
     L.append("## Mitsuba 3's polvis.py (conformance/adapters/mitsuba_polvis.py)")
     L.append("")
@@ -224,9 +234,10 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
         L.append("| run | polvis-c -j2 s | Mitsuba s | Mitsuba peak RSS MiB | speed-up | target |")
         L.append("|---|---|---|---|---|---|")
         L.append("| one plot (dop) | %.3f | %.3f | %.0f | %.2fx | 3x: %s |" %
-                 (ours1, t1, r1, t1 / ours1, "met" if t1 / ours1 >= 3 else "missed"))
+                 (ours1, t1, r1, t1 / ours1, "met" if t1 / ours1 >= 3 else "missed (%.0f %% short)" % (100 * (1 - t1 / ours1 / 3))))
         L.append("| --all vs 3 Mitsuba runs (4 modes each) | %.3f | %.3f | %.0f | %.2fx | 8x: %s |" %
-                 (oursall, tall, rall, tall / oursall, "met" if tall / oursall >= 8 else "missed"))
+                 (oursall, tall, rall, tall / oursall, "met" if tall / oursall >= 8 else
+                  "missed (%.0f %% short)" % (100 * (1 - tall / oursall / 8))))
     else:
         L.append("Not measured: no Python with `mitsuba` was given (`make bench` passes .venv's python after")
         L.append("trying to install mitsuba==3.9.1 there; the install failed or was skipped).")
@@ -240,17 +251,27 @@ def report(a, B, m, version, e2e, mitsuba, rss, frames, total):
     mx = max(r for _, _, _, r, _ in rss)
     L.append("")
     L.append("Target: peak RSS <= 64 MiB: %s (largest %.0f MiB)." % ("met" if mx <= 64 else "missed", mx))
+    mxa = max(r for n, j, act, w, r, d, e in e2e)
+    L.append("With --all (the end-to-end table), the largest peak RSS is %.0f MiB: %s." %
+             (mxa, "within 64 MiB" if mxa <= 64 else "over 64 MiB (see the notes below the tables)"))
     L.append("")
     L.append("## Many frames (64x48, 4-channel ZIP, one @list)")
     L.append("")
-    L.append("| -j | frames | polvis-c s | frames/s | floor decode back to back s (one process) | throughput vs floor |")
-    L.append("|---|---|---|---|---|---|")
-    for j, w, fl in frames:
+    L.append("| -j | frames | polvis-c s | frames/s | floor decode back to back s (one process) | throughput vs decode floor "
+             "| floor encode back to back s | throughput vs decode + encode floor |")
+    L.append("|---|---|---|---|---|---|---|---|")
+    for j, w, fl, fe in frames:
         nf = 100 if a.quick else 1000
-        L.append("| %s | %d | %.3f | %.0f | %.3f | %.2fx |" % (j, nf, w, nf / w, fl, fl / w))
+        L.append("| %s | %d | %.3f | %.0f | %.3f | %.2fx | %.3f | %.2fx |" % (j, nf, w, nf / w, fl, fl / w, fe, (fl + fe) / w))
     L.append("")
     L.append("Target: >= 0.8x the decode floor's throughput: %s (at -j2 %.2fx)." %
              ("met" if frames[-1][2] / frames[-1][1] >= 0.8 else "missed", frames[-1][2] / frames[-1][1]))
+    L.append("")
+    L.append("The decode floor of this target decodes and writes nothing; polvis-c also shades, encodes and")
+    L.append("writes each frame's PNG (a temporary file, fsync, rename: one fsync per frame). For these small")
+    L.append("frames the encode floor alone costs about as much as the decode floor, so even a polvis-c with")
+    L.append("no cost of its own would reach only decode / (decode + encode) of the decode floor's throughput;")
+    L.append("the last column is the comparison with both floors (still without the files' fsync).")
     L.append("")
     L.append("## Commands")
     L.append("")
