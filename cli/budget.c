@@ -141,11 +141,20 @@ static int png_size(const cli_opts *o, const cli_source *src, const cli_plot *pl
     return 0;
 }
 
-void cli_budget_refuse(const char *label, uint64_t need, uint64_t limit, const char *what)
+/* With several frame workers (frames.c), each has an equal share of --max-memory: the message says so,
+ * and the raise it suggests is for the whole run. */
+void cli_budget_refuse(const cli_opts *o, const char *label, uint64_t need, const char *what)
 {
+    unsigned long long raise = (unsigned long long)((need + (1u << 20) - 1) >> 20);
+    if (o->memory_shares > 1) {
+        tool_error(label, "needs about %.0f MiB of memory (%s), more than this frame's share of %.0f MiB "
+                   "(--max-memory over %u frames at a time; raise it with --max-memory %lluM, or lower -j)",
+                   (double)need / MIB, what, (double)o->max_memory / MIB, o->memory_shares,
+                   raise * o->memory_shares);
+        return;
+    }
     tool_error(label, "needs about %.0f MiB of memory (%s), more than the limit of %.0f MiB (--max-memory; "
-               "raise it with --max-memory %lluM)", (double)need / MIB, what, (double)limit / MIB,
-               (unsigned long long)((need + (1u << 20) - 1) >> 20));
+               "raise it with --max-memory %lluM)", (double)need / MIB, what, (double)o->max_memory / MIB, raise);
 }
 
 static int side_check(const cli_source *src, uint64_t w, uint64_t h)
@@ -192,7 +201,7 @@ static int fit_threads(const cli_opts *o, const cli_source *src, const cli_plot 
     need = need_at(o, src, plots, n_plots, extra, png_w, 1);
     snprintf(what, sizeof what, "%lux%lu pixels, %lu channels, bands of %lu rows", (unsigned long)src->width,
              (unsigned long)src->height, (unsigned long)src->count, (unsigned long)src->producer.band_rows);
-    cli_budget_refuse(src->label, need, o->max_memory, what);
+    cli_budget_refuse(o, src->label, need, what);
     return TOOL_EXIT_INPUT;
 }
 

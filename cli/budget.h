@@ -47,6 +47,6 @@ int cli_budget_check_image(const cli_opts *o, const cli_source *src, uint64_t wh
 uint64_t cli_png_memory(uint32_t width, unsigned threads, unsigned writers);
 /* The one-line refusal: "LABEL: needs about N MiB of memory (WHAT), more than the limit of L MiB
  * (--max-memory; raise it with --max-memory NM)". */
-void cli_budget_refuse(const char *label, uint64_t need, uint64_t limit, const char *what);
+void cli_budget_refuse(const cli_opts *o, const char *label, uint64_t need, const char *what);
 
 #endif

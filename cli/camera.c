@@ -471,7 +471,7 @@ static int check_budget(const cam_job *J)
         return 0;
     snprintf(what, sizeof what, "%lux%lu pixels, %lu exposure%s", (unsigned long)J->w, (unsigned long)J->h,
              (unsigned long)J->nfiles, J->nfiles == 1 ? "" : "s");
-    cli_budget_refuse(o->inputs[0], need, o->max_memory, what);
+    cli_budget_refuse(o, o->inputs[0], need, what);
     return TOOL_EXIT_INPUT;
 }
 

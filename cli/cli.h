@@ -73,6 +73,7 @@ typedef struct cli_opts {
     int png_level;             /* --png-level 0..9 (default CLI_PNG_LEVEL_DEFAULT, 4) */
     uint64_t max_memory;       /* --max-memory BYTES (budget.h; default 1 GiB) */
     uint64_t memory_held;      /* bytes a caller holds besides, counted against max_memory (glyphs.c) */
+    unsigned memory_shares;    /* >1: this is one of that many frame workers, each given max_memory / it */
     /* camera input (camera.c, spec Appendix E) */
     uint32_t camera;               /* --camera: POLVIS_MOSAIC_*; 0 = not given */
     size_t angle_count;            /* --angles: number of angles (0 = not given) */

@@ -4,7 +4,9 @@
  * Frames run in worker processes (fork), each doing for its frame exactly what a run with that one
  * input would do, so a frame that fails (or crashes) cannot disturb the others: its one-line error names
  * its file, the others finish, and the exit status is the largest of the frames' statuses. -j N runs up
- * to N workers (each with N / workers threads, at least 1). A worker runs one frame at a time, told
+ * to N workers (each with N / workers threads, at least 1), and at most one per 64 MiB of --max-memory:
+ * the workers run at the same time, so each gets an equal share of the budget (the whole run stays
+ * within --max-memory; issue 12). A worker runs one frame at a time, told
  * which over a socket pair, and answers with the frame's status; it runs the next frame it is given
  * while its frames succeed, so that 1000 small frames do not cost 1000 fork/exit/page-fault rounds
  * (issue 11), and exits after a frame that failed, to be replaced by a fresh process. A progress line
@@ -28,6 +30,7 @@
 #include <unistd.h>
 
 #define FRAME_MAX_RUNNING 1024
+#define FRAME_MIN_SHARE (64ull << 20) /* the least of --max-memory a frame worker is given: 64 MiB */
 
 static volatile sig_atomic_t g_stop;
 static pid_t g_children[FRAME_MAX_RUNNING];
@@ -170,9 +173,13 @@ static void progress(size_t done, size_t total, size_t failed, int final)
     fflush(stderr);
 }
 
-static int run_one(const cli_opts *o, const frame *f, unsigned threads)
+static int run_one(const cli_opts *o, const frame *f, unsigned threads, unsigned shares)
 {
     cli_opts c = *o;
+    if (shares > 1) { /* the frames running at a time share the budget (budget.h) */
+        c.max_memory = o->max_memory / shares;
+        c.memory_shares = shares;
+    }
     const char *one[1];
     one[0] = f->input;
     c.input = f->input;
@@ -324,7 +331,7 @@ static void worker_main(const farm *f, int fd)
             continue;
         if (r != (ssize_t)sizeof k || k >= f->n)
             _exit(0);
-        b = (unsigned char)(run_one(f->o, &f->fr[k], f->per) & 0xff);
+        b = (unsigned char)(run_one(f->o, &f->fr[k], f->per, f->max_run) & 0xff);
         if (send_all(fd, &b, 1) != 0 || b != 0)
             _exit(b);
     }
@@ -485,6 +492,8 @@ static int farm_init(farm *f, const cli_opts *o, frame *fr, size_t n)
     f->max_run = o->threads < n ? o->threads : (unsigned)n;
     if (f->max_run > FRAME_MAX_RUNNING)
         f->max_run = FRAME_MAX_RUNNING;
+    if (f->max_run > o->max_memory / FRAME_MIN_SHARE) /* each frame keeps a usable share of the budget */
+        f->max_run = (unsigned)(o->max_memory / FRAME_MIN_SHARE);
     if (f->max_run < 1)
         f->max_run = 1;
     f->per = o->threads / f->max_run ? o->threads / f->max_run : 1;
@@ -547,7 +556,7 @@ int cli_run_frames(const cli_opts *o)
     if (st)
         return st;
     if (n == 1) /* one frame: no child process */
-        st = run_one(o, &fr[0], o->threads);
+        st = run_one(o, &fr[0], o->threads, 1);
     else
         st = farm_run(o, fr, n);
     for (i = 0; i < n; i++) {

@@ -3307,6 +3307,37 @@ def t_frames_bad(c):
     check(rc == 4, "exit %d (want 4): %s" % (rc, err.strip()))
 
 
+@test("frames-share-the-memory-budget")
+def t_frames_share_budget(c):
+    # issue 12: with several inputs, -j N runs up to N frame workers at a time, and each used to get the
+    # whole --max-memory, so the run could take N times the budget. Each now gets an equal share (and
+    # there is at most one worker per 64 MiB). Header-only files: the budget is checked from the header,
+    # so a frame over its share is refused before decoding (exit 2, the message names the share), and a
+    # frame within the budget goes on to the decode, which fails on the empty chunk without naming it.
+    d = c.newdir("framebudget")
+    hdr = exr_header(10000, 64, stokes_rgb(), compression=3)
+    names = []
+    for n in ("a", "b"):
+        names.append(os.path.join(d, n + ".exr"))
+        with open(names[-1], "wb") as f:
+            f.write(hdr)
+    rc, _, err = c.pv("--mode", "dop", "--max-memory", "64M", names[0], "-o", os.path.join(d, "one.png"))
+    m = re.search(r"needs about (\d+) MiB", err)
+    check(rc == 2 and m is not None, "calibration: exit %d, %s" % (rc, err.strip()[:200]))
+    need = int(m.group(1))
+    check(86 <= need <= 400, "calibration: a need of %d MiB is outside the range this test is made for" % need)
+    limit = "%dM" % ((need * 3 + 1) // 2)  # half of it is below the need, the whole above
+    os.mkdir(os.path.join(d, "out"))
+    pattern = os.path.join(d, "out", "{stem}.{mode}.{overlay}.png")
+    rc, _, err = c.pv("-q", "--mode", "dop", "-j", "2", "--max-memory", limit, *names, "-o", pattern)
+    lines = [l for l in err.splitlines() if "share" in l]
+    check(rc == 2 and len(lines) == 2, "-j 2 --max-memory %s: exit %d, %s" % (limit, rc, err.strip()[:400]))
+    check(all("--max-memory over 2 frames at a time" in l and "or lower -j" in l for l in lines), err)
+    rc, _, err = c.pv("-q", "--mode", "dop", "-j", "1", "--max-memory", limit, *names, "-o", pattern)
+    check(rc == 2 and "--max-memory" not in err, "-j 1: exit %d, %s" % (rc, err.strip()[:300]))
+    check(not os.listdir(os.path.join(d, "out")), "files left behind: %s" % os.listdir(os.path.join(d, "out")))
+
+
 @test("frames-list-file")
 def t_frames_list(c):
     d, paths, (w, h, fn) = frame_fixture(c, "frameslist", ["x1.exr", "x2.exr", "x3.exr"])
