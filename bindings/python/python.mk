@@ -83,9 +83,12 @@ check-python: $(PY_STAMP) $(PY_BUILD_TOOLS_STAMP) ## run the Python binding test
 	test $$fail -eq 0
 
 bench: bench-python
+# bench.py is run through runpy, not as `python bindings/python/bench.py`: a script's own folder goes first
+# on sys.path, so that would import the checkout's polvis/ (which has no compiled library) instead of the
+# installed package ("cannot load libpolvis").
 bench-python: $(PY_STAMP) ## time polvis.visualise against Mitsuba's numpy formulas
 	@$(REMAKE) python-mitsuba
-	$(PY_TEST_ENV) $(VENV_PY) $(PY_DIR)/bench.py
+	$(PY_TEST_ENV) $(VENV_PY) -c "import runpy; runpy.run_path('$(PY_DIR)/bench.py', run_name='__main__')"
 
 # ---- `make san`, the Python part -------------------------------------------------------------------------
 # The package is installed into .venv again, as a user does it but with its bundled libpolvis compiled
