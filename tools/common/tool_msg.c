@@ -16,8 +16,31 @@ const char *tool_program(void)
     return g_program;
 }
 
+/* The line is formatted first and written with one fwrite: stderr is unbuffered, so piecewise
+ * fprintf calls became several write()s, and the lines of frame workers running at the same time
+ * (frames.c) could interleave mid-line. One write of at most PIPE_BUF (4096) bytes reaches a pipe
+ * whole; a longer line (rare: a very long path) is written in pieces, as before. */
 void tool_verror(const char *file, const char *fmt, va_list ap)
 {
+    char line[4096];
+    size_t used;
+    int n;
+    va_list again;
+
+    va_copy(again, ap);
+    if (file)
+        n = snprintf(line, sizeof line, "%s: %s: ", g_program, file);
+    else
+        n = snprintf(line, sizeof line, "%s: ", g_program);
+    used = n > 0 ? (size_t)n : 0;
+    n = used < sizeof line ? vsnprintf(line + used, sizeof line - used, fmt, again) : -1;
+    va_end(again);
+    if (n >= 0 && used + (size_t)n + 1 < sizeof line) {
+        used += (size_t)n;
+        line[used++] = '\n';
+        fwrite(line, 1, used, stderr);
+        return;
+    }
     if (file)
         fprintf(stderr, "%s: %s: ", g_program, file);
     else
