@@ -62,14 +62,15 @@ static unsigned bayer_colour(uint32_t u, uint32_t v)
 /* Value of a sparse plane at (x, y) of a w x h grid: the sample itself where the plane has one
  * (cls[i] == want), otherwise sum(w v) / sum(w) over the samples of the plane among the in-image taps
  * (x + dx, y + dy), |dx|, |dy| <= 1, with w = (2 - |dx|)(2 - |dy|), taps row by row (dy = -1, 0, 1),
- * each row left to right. `val` and `cls` are addressed with element stride `stride`. */
-static double interp(const double *val, const unsigned char *cls, size_t stride, uint32_t w, uint32_t h,
-                     uint32_t x, uint32_t y, unsigned want)
+ * each row left to right. Grid point (x, y) is element y * ystride + x * xstep of `val` and `cls`:
+ * xstep 1 for a full plane (E.4.1), 2 for an angle sub-image of the colour mosaic (E.4.2). */
+static double interp(const double *val, const unsigned char *cls, size_t xstep, size_t ystride, uint32_t w,
+                     uint32_t h, uint32_t x, uint32_t y, unsigned want)
 {
     double num = 0.0, den = 0.0;
     int dx, dy;
-    if (cls[(size_t)y * stride + x] == want)
-        return val[(size_t)y * stride + x];
+    if (cls[(size_t)y * ystride + x * xstep] == want)
+        return val[(size_t)y * ystride + x * xstep];
     for (dy = -1; dy <= 1; dy++) {
         int64_t yy = (int64_t)y + dy;
         if (yy < 0 || yy >= (int64_t)h)
@@ -80,7 +81,7 @@ static double interp(const double *val, const unsigned char *cls, size_t stride,
             double wt;
             if (xx < 0 || xx >= (int64_t)w)
                 continue;
-            i = (size_t)yy * stride + (size_t)xx;
+            i = (size_t)yy * ystride + (size_t)xx * xstep;
             if (cls[i] != want)
                 continue;
             wt = (double)((2 - abs(dx)) * (2 - abs(dy)));
@@ -101,7 +102,7 @@ static void demosaic_mono(const double *val, const unsigned char *cls, uint32_t 
     for (y = 0; y < h; y++)
         for (x = 0; x < w; x++)
             for (a = 0; a < 4; a++)
-                out[((size_t)y * w + x) * out_stride + out_off + a] = interp(val, cls, w, w, h, x, y, a);
+                out[((size_t)y * w + x) * out_stride + out_off + a] = interp(val, cls, 1, w, w, h, x, y, a);
 }
 
 /* E.2, E.3: the parameters and the mosaic's size and codes; on OK *p holds the parameters with defaults. */
@@ -144,6 +145,7 @@ static void demosaic_bayer(const double *val, unsigned char *bcls, uint32_t widt
     for (oy = 0; oy < 2; oy++)
         for (ox = 0; ox < 2; ox++) {
             uint32_t sw = (width - ox + 1) / 2, sh = (height - oy + 1) / 2, u, v;
+            size_t base = (size_t)oy * width + ox; /* the sub-image's first pixel */
             /* the sub-image classes: colours; addressed like sval with x stride 2 */
             for (v = 0; v < sh; v++)
                 for (u = 0; u < sw; u++)
@@ -151,33 +153,9 @@ static void demosaic_bayer(const double *val, unsigned char *bcls, uint32_t widt
             for (v = 0; v < sh; v++)
                 for (u = 0; u < sw; u++)
                     for (c = 0; c < 3; c++) {
-                        double num = 0.0, den = 0.0, r;
-                        int dx, dy;
                         size_t ci = (size_t)(2 * v + oy) * width + 2 * u + ox;
-                        if (bcls[ci] == c) {
-                            r = val[ci];
-                        } else {
-                            for (dy = -1; dy <= 1; dy++) {
-                                int64_t vv = (int64_t)v + dy;
-                                if (vv < 0 || vv >= (int64_t)sh)
-                                    continue;
-                                for (dx = -1; dx <= 1; dx++) {
-                                    int64_t uu = (int64_t)u + dx;
-                                    size_t k;
-                                    double wt;
-                                    if (uu < 0 || uu >= (int64_t)sw)
-                                        continue;
-                                    k = (size_t)(2 * vv + oy) * width + (size_t)(2 * uu + ox);
-                                    if (bcls[k] != c)
-                                        continue;
-                                    wt = (double)((2 - abs(dx)) * (2 - abs(dy)));
-                                    num = num + wt * val[k];
-                                    den = den + wt;
-                                }
-                            }
-                            r = num / den;
-                        }
-                        colour[ci * 3 + c] = r;
+                        colour[ci * 3 + c] = interp(val + base, bcls + base, 2, 2 * (size_t)width, sw, sh, u,
+                                                    v, c);
                     }
         }
 }
