@@ -191,6 +191,34 @@ static void job_run(png_job *j)
     j->filt = NULL;
 }
 
+/* Takes j off the queue (pool.mu held); 0 when it is not there (a worker has it already). */
+static int queue_take(png_job *j)
+{
+    png_job **pp = &pool.head, *prev = NULL;
+    while (*pp && *pp != j) {
+        prev = *pp;
+        pp = &(*pp)->qnext;
+    }
+    if (*pp != j)
+        return 0;
+    *pp = j->qnext;
+    if (pool.tail == j)
+        pool.tail = prev;
+    return 1;
+}
+
+/* Runs a job taken off the queue: pool.mu held on entry and on return, released while it runs; the
+ * job's state goes 1 (running) then 2 (done), and its waiter is woken. */
+static void job_run_taken(png_job *j)
+{
+    j->state = 1;
+    pthread_mutex_unlock(&pool.mu);
+    job_run(j);
+    pthread_mutex_lock(&pool.mu);
+    j->state = 2;
+    pthread_cond_broadcast(&pool.cv);
+}
+
 static void *pool_worker(void *arg)
 {
     (void)arg;
@@ -202,15 +230,8 @@ static void *pool_worker(void *arg)
         if (!pool.head)
             break;
         j = pool.head;
-        pool.head = j->qnext;
-        if (!pool.head)
-            pool.tail = NULL;
-        j->state = 1;
-        pthread_mutex_unlock(&pool.mu);
-        job_run(j);
-        pthread_mutex_lock(&pool.mu);
-        j->state = 2;
-        pthread_cond_broadcast(&pool.cv);
+        queue_take(j);
+        job_run_taken(j);
     }
     pthread_mutex_unlock(&pool.mu);
     return NULL;
@@ -268,23 +289,8 @@ static void pool_wait(png_job *j)
 {
     /* j->state is written by the workers under pool.mu: read it under the mutex too (make tsan) */
     pthread_mutex_lock(&pool.mu);
-    if (j->state == 0) {
-        png_job **pp = &pool.head, *prev = NULL;
-        while (*pp && *pp != j) {
-            prev = *pp;
-            pp = &(*pp)->qnext;
-        }
-        if (*pp == j) {
-            *pp = j->qnext;
-            if (pool.tail == j)
-                pool.tail = prev;
-            j->state = 1;
-            pthread_mutex_unlock(&pool.mu);
-            job_run(j);
-            pthread_mutex_lock(&pool.mu);
-            j->state = 2;
-        }
-    }
+    if (j->state == 0 && queue_take(j))
+        job_run_taken(j);
     while (j->state != 2)
         pthread_cond_wait(&pool.cv, &pool.mu);
     pthread_mutex_unlock(&pool.mu);
