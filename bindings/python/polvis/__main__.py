@@ -114,6 +114,15 @@ def _fail(status: int, message: str) -> int:
     return status
 
 
+def _input_fail(path: str, e: Exception) -> int:
+    """An input error (exit 2) naming the file: a PolvisError as it is; a TypeError or ValueError of the
+    API (e.g. channels of different sizes) without its "polvis: " prefix, which PROG replaces."""
+    text = str(e)
+    if not isinstance(e, PolvisError) and text.startswith("polvis: "):
+        text = text[len("polvis: "):]
+    return _fail(EXIT_INPUT, "%s: %s" % (path, text))
+
+
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """Entry point; returns the exit status."""
     args = _parser().parse_args(list(argv) if argv is not None else None)
@@ -223,13 +232,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         try:
             r = render(img.channels, args.mode, args.overlay, exposure, reduction, handedness=handedness,
                        layer=args.layer, chromaticities=img.chromaticities, raw=args.raw)
-        except PolvisError as e:
-            return _fail(EXIT_INPUT, "%s: %s" % (args.input, e))
-        except (TypeError, ValueError) as e:  # e.g. channels of different sizes
-            text = str(e)
-            if text.startswith("polvis: "):
-                text = text[len("polvis: "):]
-            return _fail(EXIT_INPUT, "%s: %s" % (args.input, text))
+        except (PolvisError, TypeError, ValueError) as e:
+            return _input_fail(args.input, e)
         from . import png
         if r.image.shape[0] == 0 or r.image.shape[1] == 0:
             return _fail(EXIT_INPUT, "%s: empty image" % args.input)
@@ -346,11 +350,8 @@ def _filter_image(args: argparse.Namespace, img: "object", exposure: Exposure, r
             f, angle = parse_filter(args.polariser)
             image = polariser(ch, args.polariser, k, **kw)
             ftext = "linear:%.17g" % angle if args.polariser.startswith("linear:") else args.polariser
-    except PolvisError as e:
-        return _fail(EXIT_INPUT, "%s: %s" % (args.input, e))
-    except (TypeError, ValueError) as e:
-        text = str(e)
-        return _fail(EXIT_INPUT, "%s: %s" % (args.input, text[len("polvis: "):] if text.startswith("polvis: ") else text))
+    except (PolvisError, TypeError, ValueError) as e:
+        return _input_fail(args.input, e)
     if image.shape[0] == 0 or image.shape[1] == 0:
         return _fail(EXIT_INPUT, "%s: empty image" % args.input)
     from ._api import _spec_version
@@ -376,11 +377,8 @@ def _sheet_image(args: argparse.Namespace, img: "object", exposure: Exposure, ha
         k = float(auto_exposure(ch, **kw)) if exposure == "auto" else float(exposure)
         image = per_channel(ch, args.mode, args.overlay, k, raw=args.raw, cell=args.cell, line_width=args.line_width,
                             **kw)
-    except PolvisError as e:
-        return _fail(EXIT_INPUT, "%s: %s" % (args.input, e))
-    except (TypeError, ValueError) as e:
-        text = str(e)
-        return _fail(EXIT_INPUT, "%s: %s" % (args.input, text[len("polvis: "):] if text.startswith("polvis: ") else text))
+    except (PolvisError, TypeError, ValueError) as e:
+        return _input_fail(args.input, e)
     glyph = args.mode == "glyphs"
     chunks = png.plot_text(_spec_version(), args.mode, "glyphs" if glyph else args.overlay, k,
                            "auto" if exposure == "auto" else "explicit", "per-channel", info.kind, SOFTWARE)
@@ -415,11 +413,8 @@ def _extra_image(args: argparse.Namespace, img: "object", exposure: Exposure, re
             image = glyphs(ch, cell, lw, k, **kw)
         else:
             image = spread_plot(ch, args.mode, args.overlay, k, **kw)
-    except PolvisError as e:
-        return _fail(EXIT_INPUT, "%s: %s" % (args.input, e))
-    except (TypeError, ValueError) as e:
-        text = str(e)
-        return _fail(EXIT_INPUT, "%s: %s" % (args.input, text[len("polvis: "):] if text.startswith("polvis: ") else text))
+    except (PolvisError, TypeError, ValueError) as e:
+        return _input_fail(args.input, e)
     if image.shape[0] == 0 or image.shape[1] == 0:
         return _fail(EXIT_INPUT, "%s: empty image" % args.input)
     from ._api import _spec_version
