@@ -304,6 +304,19 @@ static int polvis__counts_ok(const polvis_sanity_counts *counts)
         || polvis__size_ok(counts->size, POLVIS_SANITY_COUNTS_V1_SIZE, sizeof *counts);
 }
 
+/* causes, if given, holds only cause codes (the contract of the shade calls: INVALID_ARGUMENT, nothing
+ * written). The causes are polvis_reduce's, computed once per batch and only read by the shades; this
+ * one pass over them costs about 0.3 ns a pixel. */
+static int polvis__causes_ok(const uint8_t *causes, size_t px)
+{
+    size_t p;
+    if (causes != NULL)
+        for (p = 0; p < px; p++)
+            if (causes[p] >= POLVIS_SANITY_CAUSE_COUNT)
+                return 0;
+    return 1;
+}
+
 polvis_result polvis_shade(const polvis_render_params *in, const double *reduced,
                            const uint8_t *causes, uint32_t width, uint32_t rows, uint8_t *rgb8,
                            ptrdiff_t rgb_stride, polvis_sanity_counts *counts)
@@ -312,7 +325,7 @@ polvis_result polvis_shade(const polvis_render_params *in, const double *reduced
     const polvis_render_params *params = &full;
     polvis_result rc;
     uint32_t y;
-    size_t px, p;
+    size_t px;
     int isa;
     if (in == NULL || reduced == NULL || width == 0 || rows == 0
         || !polvis__rgb_ok(rgb8, rgb_stride, width, rows)
@@ -326,12 +339,8 @@ polvis_result polvis_shade(const polvis_render_params *in, const double *reduced
     if (params->mode == POLVIS_MODE_SANITY && causes == NULL)
         return POLVIS_ERR_INVALID_ARGUMENT;
     px = (size_t)width * rows;
-    /* The causes are polvis_reduce's, computed once per batch and only read here; the contract
-     * (INVALID_ARGUMENT, nothing written) needs this one pass over them, about 0.3 ns a pixel. */
-    if (causes != NULL)
-        for (p = 0; p < px; p++)
-            if (causes[p] >= POLVIS_SANITY_CAUSE_COUNT)
-                return POLVIS_ERR_INVALID_ARGUMENT;
+    if (!polvis__causes_ok(causes, px))
+        return POLVIS_ERR_INVALID_ARGUMENT;
     isa = polvis__isa();
     for (y = 0; y < rows; y++) {
         const size_t row = (size_t)y * width;
@@ -375,7 +384,7 @@ polvis_result polvis_shade_many(const polvis_shade_output *const *outputs, size_
     polvis__soa soa;
     polvis__blocks it;
     polvis_result rc;
-    size_t px, p, j, first;
+    size_t px, j, first;
     int isa;
     if (outputs == NULL || count == 0 || reduced == NULL || width == 0 || rows == 0
         || !polvis__fits(width, rows, POLVIS_REDUCED_STRIDE, sizeof(double)))
@@ -388,10 +397,8 @@ polvis_result polvis_shade_many(const polvis_shade_output *const *outputs, size_
     if (!polvis__counts_ok(counts))
         return POLVIS_ERR_BAD_PARAM;
     px = (size_t)width * rows;
-    if (causes != NULL)
-        for (p = 0; p < px; p++)
-            if (causes[p] >= POLVIS_SANITY_CAUSE_COUNT)
-                return POLVIS_ERR_INVALID_ARGUMENT;
+    if (!polvis__causes_ok(causes, px))
+        return POLVIS_ERR_INVALID_ARGUMENT;
     isa = polvis__isa();
     /* Groups of up to POLVIS__MANY outputs, each group in one pass over the blocks. */
     for (first = 0; first < count; first += POLVIS__MANY) {
