@@ -3,7 +3,8 @@
  * Spec sections: 21.1 (the wheel coordinate t: polanalyser's angle mod pi over pi), 21.2 (wheel `hsv`:
  * OpenCV's 8-bit HSV at S = V = 255 in exact integers), 21.3 (wheel `cyclic`: the nearest entry of the
  * CET-CBC1 table of Appendix F, polvis_wheel_table.c), 21.4 (the sRGB-encoded wheel value to linear
- * light). The modes that use a wheel (21.5) are shaded by polvis_pixel.c; this file gives the colour W.
+ * light: polvis_wheel_table.c holds lin of every value of both wheels, so no pixel calls pow). The
+ * modes that use a wheel (21.5) are shaded by polvis_pixel.c; this file gives the colour W.
  *
  * SPDX-License-Identifier: MIT
  */
@@ -39,14 +40,6 @@ static void polvis__hsv_code(double t, unsigned code[3])
         code[c] = val[pick[s][c]];
 }
 
-/* (21.4): the linear-light value of an sRGB-encoded v in [0, 1]. */
-static double polvis__lin(double v)
-{
-    if (v <= 0.04045)
-        return v / 12.92;
-    return pow((v + 0.055) / 1.055, 2.4);
-}
-
 void polvis__wheel_colour(uint32_t wheel, double s1, double s2, double c[3])
 {
     const double t = polvis__wheel_t(s1, s2);
@@ -55,11 +48,11 @@ void polvis__wheel_colour(uint32_t wheel, double s1, double s2, double c[3])
         unsigned code[3];
         polvis__hsv_code(t, code);
         for (k = 0; k < 3; k++)
-            c[k] = polvis__lin((double)code[k] / 255.0);
+            c[k] = polvis__wheel_hsv_lin[code[k]]; /* (21.4) of code / 255 */
     } else { /* (21.3): the nearest entry; t * 256 is exact, + 0.5 rounds once, 256 wraps to entry 0 */
-        const double *e = polvis__wheel_cbc1[(size_t)(t * 256.0 + 0.5) & 255u];
+        const double *e = polvis__wheel_cbc1_lin[(size_t)(t * 256.0 + 0.5) & 255u];
         for (k = 0; k < 3; k++)
-            c[k] = polvis__lin(e[k]);
+            c[k] = e[k]; /* (21.4) of the entry */
     }
 }
 

@@ -1,10 +1,14 @@
 #!/usr/bin/env python3
-"""Generates libpolvis/polvis_wheel_table.c from spec/wheel-cet-cbc1.csv (spec 1.2, 21.3 and Appendix F).
+"""Generates libpolvis/polvis_wheel_table.c from spec/wheel-cet-cbc1.csv (spec 1.2, 21.3, 21.4 and Appendix F).
 
     python3 libpolvis/gen/gen_wheel_table.py > libpolvis/polvis_wheel_table.c
 
-The values are copied as text, exactly as the CSV writes them (correctly rounded by the compiler).
+The table T is copied as text, exactly as the CSV writes them (correctly rounded by the compiler). The linear
+values lin(v) of (21.4) of every entry of both wheels (the 256 hsv values code / 255 and the 768 values of T)
+are written as exact hexadecimal literals of what this Python's math.pow (the C library's pow) gives; the
+unit test test_wheel.c checks each one against the C library's pow at run time, bit for bit.
 """
+import math
 import os
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -15,10 +19,20 @@ assert rows[0] == ["index", "R", "G", "B"]
 rows = rows[1:]
 assert len(rows) == 256 and [int(r[0]) for r in rows] == list(range(256))
 
-body = "\n".join("    { %s, %s, %s },  /* %d */" % (r[1], r[2], r[3], int(r[0])) for r in rows)
-print('''/* polvis_wheel_table.c - the table T of the `cyclic` AoLP wheel (spec 1.2, 21.3 and Appendix F):
- * CET-CBC1, Peter Kovesi's colour-blind-safe cyclic map (colorcet's
- * cyclic_protanopic_deuteranopic_bwyk_16_96_c31, CC-BY 4.0), 256 sRGB-encoded triples.
+
+def lin(v):
+    """(21.4), in binary64 with the operations of the spec."""
+    return v / 12.92 if v <= 0.04045 else math.pow((v + 0.055) / 1.055, 2.4)
+
+
+table = "\n".join("    { %s, %s, %s },  /* %d */" % (r[1], r[2], r[3], int(r[0])) for r in rows)
+cbc1_lin = "\n".join("    { %s, %s, %s },  /* %d */" % (tuple(lin(float(c)).hex() for c in r[1:4]) + (int(r[0]),))
+                     for r in rows)
+hsv_lin = "\n".join("    %s,  /* %d */" % (lin(code / 255.0).hex(), code) for code in range(256))
+print('''/* polvis_wheel_table.c - the tables of the AoLP wheels (spec 1.2, 21.3, 21.4 and Appendix F): the table T
+ * of the `cyclic` wheel, CET-CBC1, Peter Kovesi's colour-blind-safe cyclic map (colorcet's
+ * cyclic_protanopic_deuteranopic_bwyk_16_96_c31, CC-BY 4.0), 256 sRGB-encoded triples; and the linear
+ * values lin(v) of (21.4) of every entry of both wheels, so that shading a wheel pixel calls no pow.
  *
  * Generated from spec/wheel-cet-cbc1.csv by libpolvis/gen/gen_wheel_table.py; do not edit by hand.
  *
@@ -28,4 +42,14 @@ print('''/* polvis_wheel_table.c - the table T of the `cyclic` AoLP wheel (spec 
 
 const double polvis__wheel_cbc1[256][3] = {
 %s
-};''' % body)
+};
+
+/* lin (21.4) of each value of polvis__wheel_cbc1. */
+const double polvis__wheel_cbc1_lin[256][3] = {
+%s
+};
+
+/* lin (21.4) of code / 255 (one binary64 division), for the codes 0..255 of the hsv wheel (21.2). */
+const double polvis__wheel_hsv_lin[256] = {
+%s
+};''' % (table, cbc1_lin, hsv_lin))

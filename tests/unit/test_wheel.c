@@ -7,9 +7,13 @@
  *     (the same operations in the same order);
  *   - and, as a measurement printed but not asserted, how far `aolp-dolp` (linear light) is from
  *     polanalyser's value = DoLP (sRGB codes), Clarification 33.
- * Also the wheel API's arguments and the round trip of 21.4 for every code. */
+ * Also the wheel API's arguments and the round trip of 21.4 for every code, and the tables of
+ * polvis_wheel_table.c: T against spec/wheel-cet-cbc1.csv, and each linear value bit for bit against
+ * (21.4) evaluated here with the C library's pow. */
 #include "unit_helpers.h"
+#include "polvis_internal.h"
 
+#define CBC1_CSV POLVIS_SPEC_DIR "/wheel-cet-cbc1.csv"
 #define PA_TSV POLVIS_SPEC_DIR "/../tests/data/polanalyser-ref/polanalyser-3.0.0-colour.tsv"
 
 static void hsv_wheel_and_intensity_maps_match_polanalyser(void **state)
@@ -74,6 +78,49 @@ static void hsv_wheel_and_intensity_maps_match_polanalyser(void **state)
     assert_int_equal(bad, 0);
 }
 
+/* (21.4) as the spec writes it. */
+static double rule_lin(double v)
+{
+    return v <= 0.04045 ? v / 12.92 : pow((v + 0.055) / 1.055, 2.4);
+}
+
+static int same_bits(double a, double b)
+{
+    return memcmp(&a, &b, sizeof a) == 0;
+}
+
+static void wheel_tables_are_the_csv_and_rule_21_4(void **state)
+{
+    FILE *fp = fopen(CBC1_CSV, "r");
+    static char line[256];
+    int rows = 0, c, k;
+    (void)state;
+    assert_non_null(fp);
+    while (fgets(line, sizeof line, fp)) {
+        char *f[8];
+        double v[3];
+        int i;
+        if (line[0] == '#' || line[0] == 'i')
+            continue; /* comments and the header "index,R,G,B" */
+        for (i = 0; line[i] != '\0'; i++)
+            if (line[i] == ',')
+                line[i] = '\t';
+        assert_int_equal(unit_split_tabs(line, f, 8), 4);
+        i = atoi(f[0]);
+        assert_int_equal(i, rows);
+        for (k = 0; k < 3; k++) {
+            assert_int_equal(unit_read_double(f[k + 1], &v[k]), 0);
+            assert_true(same_bits(polvis__wheel_cbc1[i][k], v[k]));
+            assert_true(same_bits(polvis__wheel_cbc1_lin[i][k], rule_lin(v[k])));
+        }
+        rows++;
+    }
+    fclose(fp);
+    assert_int_equal(rows, 256);
+    for (c = 0; c < 256; c++)
+        assert_true(same_bits(polvis__wheel_hsv_lin[c], rule_lin(c / 255.0)));
+}
+
 static void wheel_round_trip_and_arguments(void **state)
 {
     uint8_t code[3] = { 7, 7, 7 };
@@ -106,6 +153,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(hsv_wheel_and_intensity_maps_match_polanalyser),
         cmocka_unit_test(wheel_round_trip_and_arguments),
+        cmocka_unit_test(wheel_tables_are_the_csv_and_rule_21_4),
     };
     unit_test_filter();
     return cmocka_run_group_tests_name("wheel", tests, NULL, NULL);
