@@ -10,7 +10,9 @@
  * enabled and the value is discarded). A scalar 0.0 from a branch not taken is and(mask, x), +0.0.
  *
  * Spec sections: 2.3 (samples), 2.5 (handedness), 4.5 and 9.1 (reduction), 5 (R9), 7 (R10), 8 (R11),
- * 9.4, 10 (R12), 11.1 (R13, through polvis__encode_rgb).
+ * 9.4, 10 (R12), 11.1 (R13, through polvis__encode_rgb); spec 1.1: 17.1 (the component plots S1..S3);
+ * spec 1.2: 21.5 (the AoLP modes, with the wheel colour computed per pixel by polvis__soa_wheel, since
+ * atan2 stays a scalar libm call), 22 (palettes) and 24.2 (the noise floor).
  *
  * SPDX-License-Identifier: MIT
  */
@@ -111,19 +113,25 @@ static POLVIS__INLINE kvd polvis__k_term(kvd sign, kvd x, double kp, double km)
                 k_and(k_lt(sign, k_zero()), k_mul(x, k_set1(km))));
 }
 
-/* Mode 1-4: factor F and colour C of one vector (polvis__colour, with the palette of spec 22 in mode 3).
- * The noise floor t of spec 24.2 (polvis__linear: S0 < t gives C = 0, F = 0) joins the validity mask as
- * t <= S0: for t = 0 the mask is unchanged (valid needs S0 > 0), and for a NaN S0 both are false. */
-static POLVIS__INLINE kvd polvis__k_colour(uint32_t mode, uint32_t palette, double t, kvd s0, kvd s1,
-                                           kvd s2, kvd s3, kvd c[3])
+/* Validity (spec 5.1) and the noise floor t of spec 24.2 (polvis__linear: S0 < t gives C = 0, F = 0) as
+ * one mask: the floor joins as t <= S0, which for t = 0 leaves the mask unchanged (valid needs S0 > 0)
+ * and for a NaN S0 is false as validity is. *l2 receives S1^2 + S2^2, *p = sqrt(l2 + S3^2). */
+static POLVIS__INLINE kvd polvis__k_valid(double t, kvd s0, kvd s1, kvd s2, kvd s3, kvd *l2, kvd *p)
+{
+    *l2 = k_add(k_mul(s1, s1), k_mul(s2, s2));
+    *p = k_sqrt(k_add(*l2, k_mul(s3, s3)));
+    return k_and(k_and(k_and(k_and(polvis__k_finite(s0), polvis__k_finite(s1)),
+                             k_and(polvis__k_finite(s2), polvis__k_finite(s3))),
+                       k_and(k_gt(s0, k_zero()), polvis__k_finite(*p))),
+                 k_le(k_set1(t), s0));
+}
+
+/* Mode 1-4: factor F and colour C of one vector (polvis__colour, with the palette of spec 22 in
+ * mode 3), under the mask `valid` of polvis__k_valid. */
+static POLVIS__INLINE kvd polvis__k_colour(uint32_t mode, uint32_t palette, kvd valid, kvd l2, kvd p,
+                                           kvd s0, kvd s1, kvd s2, kvd s3, kvd c[3])
 {
     const kvd zero = k_zero(), one = k_set1(1.0);
-    const kvd l2 = k_add(k_mul(s1, s1), k_mul(s2, s2));
-    const kvd p = k_sqrt(k_add(l2, k_mul(s3, s3)));
-    const kvd valid = k_and(k_and(k_and(k_and(polvis__k_finite(s0), polvis__k_finite(s1)),
-                                        k_and(polvis__k_finite(s2), polvis__k_finite(s3))),
-                                  k_and(k_gt(s0, zero), polvis__k_finite(p))),
-                            k_le(k_set1(t), s0));
     kvd f;
     switch (mode) {
     case POLVIS_MODE_DOP:
@@ -164,20 +172,73 @@ static POLVIS__INLINE kvd polvis__k_colour(uint32_t mode, uint32_t palette, doub
     return k_and(valid, f);
 }
 
-/* The clamped linear outputs clamp01(polvis__linear(...)) of n <= POLVIS__BLOCK pixels (mode 1-4)
- * into v[0..2][p]: what the encoder takes. */
+/* Spec 17.1 (polvis__component_colour): F and C of the Stokes component plot `mode` (S1..S3) under the
+ * mask `valid`; raw: v = k * Sj, else v = Sj / S0; v = 0 or NaN shows nothing. */
+static POLVIS__INLINE kvd polvis__k_component(uint32_t mode, int raw, double k, uint32_t palette, kvd valid,
+                                              kvd s0, kvd sj, kvd c[3])
+{
+    const kvd v = raw ? k_mul(k_set1(k), sj) : k_div(sj, s0);
+    const kvd pos = k_and(valid, k_gt(v, k_zero())), neg = k_and(valid, k_lt(v, k_zero()));
+    int i;
+    if (mode == POLVIS_MODE_S3) { /* + blue, - yellow */
+        c[0] = c[1] = k_and(neg, k_set1(1.0));
+        c[2] = k_and(pos, k_set1(1.0));
+    } else { /* S1: K1+ / K1-, S2: K2+ / K2- of the palette (22.2) */
+        const double(*kk)[3] = polvis__palette_k[palette] + 2 * (mode - POLVIS_MODE_S1);
+        for (i = 0; i < 3; i++)
+            c[i] = k_or(k_and(pos, k_set1(kk[0][i])), k_and(neg, k_set1(kk[1][i])));
+    }
+    return k_and(k_or(pos, neg), polvis__k_min1(polvis__k_abs(v)));
+}
+
+/* Spec 21.5 (polvis__aolp_colour): C = W (w, the wheel colour of these lanes) and F = 1 (AOLP) or
+ * min(DoLP, 1) (AOLP_DOLP) where valid and L > 0; else C = 0, F = 0. */
+static POLVIS__INLINE kvd polvis__k_aolp(uint32_t mode, kvd valid, kvd l2, kvd s0, const kvd w[3], kvd c[3])
+{
+    const kvd l = k_sqrt(l2);
+    const kvd on = k_and(valid, k_gt(l, k_zero()));
+    c[0] = k_and(on, w[0]);
+    c[1] = k_and(on, w[1]);
+    c[2] = k_and(on, w[2]);
+    return k_and(on, mode == POLVIS_MODE_AOLP ? k_set1(1.0) : polvis__k_min1(k_div(l, s0)));
+}
+
+/* F and C of every mode but SANITY (polvis__mode_cf) for the lanes from pixel p of soa. */
+static POLVIS__INLINE kvd polvis__k_mode_cf(const polvis_render_params *params, const polvis__soa *soa,
+                                            size_t p, kvd c[3])
+{
+    const kvd s0 = k_loadu(soa->v[0] + p), s1 = k_loadu(soa->v[1] + p);
+    const kvd s2 = k_loadu(soa->v[2] + p), s3 = k_loadu(soa->v[3] + p);
+    const uint32_t mode = params->mode;
+    kvd l2, pp, valid;
+    valid = polvis__k_valid(params->min_s0, s0, s1, s2, s3, &l2, &pp);
+    if (mode >= POLVIS_MODE_AOLP) {
+        kvd w[3];
+        w[0] = k_loadu(soa->w[0] + p);
+        w[1] = k_loadu(soa->w[1] + p);
+        w[2] = k_loadu(soa->w[2] + p);
+        return polvis__k_aolp(mode, valid, l2, s0, w, c);
+    }
+    if (mode >= POLVIS_MODE_S1)
+        return polvis__k_component(mode, (params->flags & POLVIS_RENDER_RAW) != 0, params->exposure,
+                                   params->palette, valid, s0,
+                                   mode == POLVIS_MODE_S1 ? s1 : mode == POLVIS_MODE_S2 ? s2 : s3, c);
+    return polvis__k_colour(mode, params->palette, valid, l2, pp, s0, s1, s2, s3, c);
+}
+
+/* The clamped linear outputs clamp01(polvis__linear(...)) of n <= POLVIS__BLOCK pixels (every mode but
+ * SANITY; the AoLP modes read soa->w, which must hold params->wheel) into v[0..2][p]: what the encoder
+ * takes. */
 void POLVIS__K(polvis__linear_block)(const polvis_render_params *params, const polvis__soa *soa,
                                      size_t n, double v[3][POLVIS__BLOCK])
 {
-    const uint32_t mode = params->mode, overlay = params->overlay, palette = params->palette;
-    const double k = params->exposure, t = params->min_s0;
+    const uint32_t overlay = params->overlay;
+    const double k = params->exposure;
     size_t p;
     for (p = 0; p < n; p += KW) {
-        const kvd s0 = k_loadu(soa->v[0] + p), s1 = k_loadu(soa->v[1] + p);
-        const kvd s2 = k_loadu(soa->v[2] + p), s3 = k_loadu(soa->v[3] + p);
         kvd c[3], o[3], f, g, h;
         int i;
-        f = polvis__k_colour(mode, palette, t, s0, s1, s2, s3, c);
+        f = polvis__k_mode_cf(params, soa, p, c);
         switch (overlay) {
         case POLVIS_OVERLAY_NONE:
             for (i = 0; i < 3; i++)

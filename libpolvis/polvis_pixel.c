@@ -108,6 +108,24 @@ void polvis__soa_load(const double *reduced, size_t n, polvis__soa *soa)
     }
     for (; p < POLVIS__BLOCK; p++)
         soa->v[0][p] = soa->v[1][p] = soa->v[2][p] = soa->v[3][p] = soa->v[4][p] = 0.0;
+    soa->wheel = POLVIS__NO_WHEEL;
+}
+
+void polvis__soa_wheel(polvis__soa *soa, uint32_t wheel, size_t n)
+{
+    size_t p;
+    if (soa->wheel == wheel)
+        return;
+    for (p = 0; p < n; p++) {
+        double c[3];
+        polvis__wheel_colour(wheel, soa->v[1][p], soa->v[2][p], c);
+        soa->w[0][p] = c[0];
+        soa->w[1][p] = c[1];
+        soa->w[2][p] = c[2];
+    }
+    for (; p < POLVIS__BLOCK; p++)
+        soa->w[0][p] = soa->w[1][p] = soa->w[2][p] = 0.0;
+    soa->wheel = wheel;
 }
 
 uint8_t polvis_encode_srgb8(double linear)

@@ -187,10 +187,13 @@ void polvis__reduce_block_isa(int isa, const polvis__red *red, const polvis_plan
 
 /* A block of n <= POLVIS__BLOCK records already in soa, with a vector form; not for SANITY, which
  * every form shades with the scalar polvis__shade_run (its outputs are flag colours and the grey,
- * mostly 0, which the scalar encoder's shortcuts handle faster than a vector form). */
-static void polvis__shade_soa(int isa, const polvis_render_params *params, const polvis__soa *soa,
+ * mostly 0, which the scalar encoder's shortcuts handle faster than a vector form). An AoLP mode first
+ * gets its wheel's colours into soa (once per block and wheel). */
+static void polvis__shade_soa(int isa, const polvis_render_params *params, polvis__soa *soa,
                               const uint8_t *causes, size_t n, uint8_t *rgb)
 {
+    if (params->mode >= POLVIS_MODE_AOLP)
+        polvis__soa_wheel(soa, params->wheel, n);
 #if POLVIS__HAVE_X86 && defined(__SSE2__)
     if (isa == POLVIS__ISA_AVX2) {
         polvis__shade_block_avx2(params, soa, causes, n, rgb);
@@ -202,12 +205,12 @@ static void polvis__shade_soa(int isa, const polvis_render_params *params, const
 #endif
 }
 
-/* Whether the mode has a vector form: modes 1-4 only (with either palette and any noise floor). SANITY is
- * scalar in every form (see polvis__shade_soa); the spec 1.1 component plots S1..S3 (spec 17) have no
- * vector form yet, and the AoLP wheels of spec 1.2 (21) need atan2 and pow, which stay scalar libm calls. */
+/* Whether the mode has a vector form: every mode (with either palette and any noise floor) but SANITY,
+ * which is scalar in every form (see polvis__shade_soa). The AoLP modes of spec 1.2 (21) take the wheel
+ * colour from a scalar pass (atan2 stays a libm call, polvis__soa_wheel) and the rest in vectors. */
 static int polvis__vector_mode(const polvis_render_params *params)
 {
-    return params->mode >= POLVIS_MODE_DOP && params->mode <= POLVIS_MODE_CHIRALITY;
+    return params->mode != POLVIS_MODE_SANITY;
 }
 
 /* n records (AoS, as polvis_reduce writes them) to n RGB triples with the form isa. */

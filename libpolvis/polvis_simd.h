@@ -40,13 +40,23 @@ int polvis__isa_force(int isa);
 const char *polvis__isa_name(int isa);
 
 /* Reduced records of a block as arrays (structure of arrays), padded with zeros to a whole number of
- * vectors: v[k][p] is field k (S0..S3, Y) of pixel p. */
+ * vectors: v[k][p] is field k (S0..S3, Y) of pixel p. w[c][p] is channel c of the wheel colour W
+ * (spec 21, polvis__wheel_colour) of pixel p for the wheel `wheel`, POLVIS__NO_WHEEL when w is not
+ * filled: the vector forms of the AoLP modes read it, the other modes do not. */
 typedef struct polvis__soa {
     double v[POLVIS_REDUCED_STRIDE][POLVIS__BLOCK];
+    double w[3][POLVIS__BLOCK];
+    uint32_t wheel;
 } polvis__soa;
 
-/* n <= POLVIS__BLOCK reduced records into soa (the rest of each array set to 0). */
+#define POLVIS__NO_WHEEL 0xffffffffu
+
+/* n <= POLVIS__BLOCK reduced records into soa (the rest of each array set to 0; w not filled). */
 void polvis__soa_load(const double *reduced, size_t n, polvis__soa *soa);
+
+/* Fills soa->w with the colour of wheel `wheel` (checked) of the n pixels loaded (0 after them), unless
+ * it holds that wheel already: the outputs of one block that use the same wheel compute it once. */
+void polvis__soa_wheel(polvis__soa *soa, uint32_t wheel, size_t n);
 
 /* spec R13 for n values already clamped to [0, 1] (clamp01 applied, no NaN): codes of
  * v[0][p], v[1][p], v[2][p] into rgb[3p], rgb[3p + 1], rgb[3p + 2]. Without branches on the data
@@ -60,7 +70,8 @@ void polvis__encode_rgb(double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
 #define POLVIS__HAVE_X86 1
 void polvis__shade_block_sse2(const polvis_render_params *params, const polvis__soa *soa,
                               const uint8_t *causes, size_t n, uint8_t *rgb);
-/* The clamped linear outputs the shade kernels encode (mode 1-4): for the tests. */
+/* The clamped linear outputs the shade kernels encode (every mode but SANITY; for the AoLP modes
+ * soa->w must hold params->wheel, polvis__soa_wheel): for the tests. */
 void polvis__linear_block_sse2(const polvis_render_params *params, const polvis__soa *soa,
                                size_t n, double v[3][POLVIS__BLOCK]);
 void polvis__linear_block_avx2(const polvis_render_params *params, const polvis__soa *soa,

@@ -441,15 +441,17 @@ static void exposure_scales_the_grey_before_clamping(void **state)
 
 /* ---- polvis_shade_many ------------------------------------------------------------------------ */
 
+#define NOUT 32 /* outputs of shade_many_equals_separate_shades */
+
 static void shade_many_equals_separate_shades(void **state)
 {
     const uint32_t width = 77u, rows = 61u;
     const size_t px = (size_t)width * rows;
     double *rec = malloc(px * POLVIS_REDUCED_STRIDE * sizeof *rec);
-    uint8_t *causes = malloc(px), *many = malloc(px * 3 * 17), *one = malloc(px * 3);
-    polvis_render_params rp[17];
-    polvis_shade_output out[17];
-    const polvis_shade_output *outp[17];
+    uint8_t *causes = malloc(px), *many = malloc(px * 3 * NOUT), *one = malloc(px * 3);
+    polvis_render_params rp[NOUT];
+    polvis_shade_output out[NOUT];
+    const polvis_shade_output *outp[NOUT];
     polvis_sanity_counts counts = unit_sanity_counts(), want_counts = unit_sanity_counts();
     size_t p;
     int j, isa;
@@ -462,10 +464,14 @@ static void shade_many_equals_separate_shades(void **state)
         unit_edge_record(rec + p * POLVIS_REDUCED_STRIDE);
         causes[p] = (uint8_t)(unit_next() % POLVIS_SANITY_CAUSE_COUNT);
     }
-    /* 15 mode/overlay pairs and two more with other exposures: 17 > the 16 done per pass */
-    for (j = 0; j < 17; j++) {
-        rp[j] = unit_render_params((uint32_t)(j % 15) / 3u + 1u, (uint32_t)(j % 15) % 3u,
-                                   j < 15 ? 1.0 : 0.25 * j);
+    /* the 30 mode/overlay pairs and two more with other exposures: NOUT > the 16 done per pass; the
+     * AoLP outputs change wheel from one output to the next (the wheel colour a block keeps must
+     * follow), the S1 ones are raw */
+    for (j = 0; j < NOUT; j++) {
+        rp[j] = unit_render_params((uint32_t)(j % 30) / 3u + 1u, (uint32_t)(j % 30) % 3u,
+                                   j < 30 ? 1.0 : 0.25 * j);
+        rp[j].wheel = j % 2 ? POLVIS_WHEEL_HSV : POLVIS_WHEEL_CYCLIC;
+        rp[j].flags = rp[j].mode == POLVIS_MODE_S1 ? POLVIS_RENDER_RAW : 0u;
         polvis_shade_output_init(&out[j]);
         out[j].params = &rp[j];
         /* output 3 bottom-up (negative stride) */
@@ -481,9 +487,9 @@ static void shade_many_equals_separate_shades(void **state)
         if (!polvis__isa_available(isa))
             continue;
         assert_int_equal(polvis__isa_force(isa), 0);
-        memset(many, 0x33, px * 3 * 17);
-        assert_result(polvis_shade_many(outp, 17, rec, causes, width, rows, &counts), POLVIS_OK);
-        for (j = 0; j < 17; j++) {
+        memset(many, 0x33, px * 3 * NOUT);
+        assert_result(polvis_shade_many(outp, NOUT, rec, causes, width, rows, &counts), POLVIS_OK);
+        for (j = 0; j < NOUT; j++) {
             memset(one, 0x44, px * 3);
             assert_result(polvis_shade(&rp[j], rec, causes, width, rows,
                                        j == 3 ? one + (rows - 1u) * (size_t)width * 3 : one,

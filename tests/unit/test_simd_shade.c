@@ -9,10 +9,36 @@
  * skipped (and says so). Inputs (unit_random.h): random values mixed with edge cases, widths that leave
  * partial blocks and partial vectors.
  *
- * Size: about 2.7 million shaded pixels and 3.8 million linear values per form, 1 s of CPU.
+ * Size: about 11 million shaded pixels and 12 million linear triples per form, over every mode but
+ * SANITY (SANITY shaded too: scalar in every form), 2.4 s of CPU.
  * POLVIS_SIMD_SCALE=N multiplies every count by N (e.g. 20 for a long run).
  */
 #include "unit_random.h"
+
+/* Variant var of the params of (mode, overlay, k): 0 the 1.0 rules; 1 the cb palette (spec 1.2, 22);
+ * 2 a noise floor (24); 3 the raw component form (17.1, POLVIS_RENDER_RAW) and the hsv wheel (21.2). */
+static polvis_render_params variant_params(uint32_t var, uint32_t mode, uint32_t overlay, double k)
+{
+    polvis_render_params rp = unit_render_params(mode, overlay, k);
+    rp.palette = var == 1 ? POLVIS_PALETTE_CB : POLVIS_PALETTE_STANDARD;
+    rp.min_s0 = var == 2 ? 0.5 : 0.0;
+    rp.flags = var == 3 ? POLVIS_RENDER_RAW : 0u;
+    rp.wheel = var == 3 ? POLVIS_WHEEL_HSV : POLVIS_WHEEL_CYCLIC;
+    return rp;
+}
+
+/* Whether variant var can change mode's output (so that the test spends its time where it can fail). */
+static int variant_matters(uint32_t var, uint32_t mode)
+{
+    switch (var) {
+    case 1:
+        return mode == POLVIS_MODE_PLANE || mode == POLVIS_MODE_S1 || mode == POLVIS_MODE_S2;
+    case 3:
+        return mode >= POLVIS_MODE_S1;
+    default:
+        return 1;
+    }
+}
 
 /* ---- Shading ------------------------------------------------------------------------------------ */
 
@@ -37,14 +63,14 @@ static void shade_forms_equal_scalar(void **state)
         unit_edge_record(rec + p * POLVIS_REDUCED_STRIDE);
         causes[p] = (uint8_t)(unit_next() % 2u ? 0u : unit_next() % POLVIS_SANITY_CAUSE_COUNT);
     }
-    /* var 0: the 1.0 rules; 1: the cb palette (spec 1.2, 22); 2: a noise floor (24), both at k = 1 only */
-    for (var = 0; var < 3; var++)
-    for (j = 0; j < (var == 0 ? sizeof exposures / sizeof exposures[0] : 1); j++)
-        for (mode = POLVIS_MODE_DOP; mode <= POLVIS_MODE_SANITY; mode++)
+    /* every variant of variant_params, variants 1-3 at k = 1 only (raw at every k) */
+    for (var = 0; var < 4; var++)
+    for (j = 0; j < (var == 0 || var == 3 ? sizeof exposures / sizeof exposures[0] : 1); j++)
+        for (mode = POLVIS_MODE_DOP; mode <= POLVIS_MODE_AOLP_DOLP; mode++)
             for (overlay = POLVIS_OVERLAY_NONE; overlay <= POLVIS_OVERLAY_LUMINANCE; overlay++) {
-                polvis_render_params rp = unit_render_params(mode, overlay, exposures[j]);
-                rp.palette = var == 1 ? POLVIS_PALETTE_CB : POLVIS_PALETTE_STANDARD;
-                rp.min_s0 = var == 2 ? 0.5 : 0.0;
+                const polvis_render_params rp = variant_params(var, mode, overlay, exposures[j]);
+                if (!variant_matters(var, mode) || (var == 3 && j > 0 && mode >= POLVIS_MODE_AOLP))
+                    continue; /* the raw form at every k, the hsv wheel at k = 1 */
                 /* every exposure on a fifth of the rows, all rows for k = 1 */
                 const uint32_t r = j == 0 ? rows : rows / 5u;
                 const double *base = rec + (size_t)(j == 0 ? 0 : (j - 1) * r) * width * POLVIS_REDUCED_STRIDE;
@@ -62,9 +88,9 @@ static void shade_forms_equal_scalar(void **state)
                     for (p = 0; p < (size_t)width * r * 3; p++)
                         if (got[p] != want[p]) {
                             const double *x = base + (p / 3) * POLVIS_REDUCED_STRIDE;
-                            fail_msg("%s %s/%s k=%g pixel %zu channel %zu: %u, scalar %u; record "
+                            fail_msg("%s %s/%s var %u k=%g pixel %zu channel %zu: %u, scalar %u; record "
                                      "%a %a %a %a %a cause %u", polvis__isa_name(isa),
-                                     polvis_mode_name(mode), polvis_overlay_name(overlay),
+                                     polvis_mode_name(mode), polvis_overlay_name(overlay), var,
                                      exposures[j], p / 3, p % 3, got[p], want[p], x[0], x[1], x[2],
                                      x[3], x[4], cz[p / 3]);
                         }
@@ -84,7 +110,7 @@ static void shade_forms_equal_scalar(void **state)
  * only near a threshold. */
 static void linear_values_equal_scalar(void **state)
 {
-    const size_t blocks = 4000u * unit_scale();
+    const size_t blocks = 2500u * unit_scale();
     static const double exposures[] = { 1.0, 0.18, 3.0, 1e-300, 1e300 };
     polvis__soa soa;
     double v[3][POLVIS__BLOCK];
@@ -99,12 +125,14 @@ static void linear_values_equal_scalar(void **state)
         for (p = 0; p < n; p++)
             unit_edge_record(rec + p * POLVIS_REDUCED_STRIDE);
         polvis__soa_load(rec, n, &soa);
-        for (var = 0; var < 3; var++) /* 1.0 rules; the cb palette (22); a noise floor (24) */
-        for (mode = POLVIS_MODE_DOP; mode < POLVIS_MODE_SANITY; mode++)
+        for (var = 0; var < 4; var++) /* every variant of variant_params */
+        for (mode = POLVIS_MODE_DOP; mode <= POLVIS_MODE_AOLP_DOLP; mode++)
             for (overlay = POLVIS_OVERLAY_NONE; overlay <= POLVIS_OVERLAY_LUMINANCE; overlay++) {
-                polvis_render_params rp = unit_render_params(mode, overlay, k);
-                rp.palette = var == 1 ? POLVIS_PALETTE_CB : POLVIS_PALETTE_STANDARD;
-                rp.min_s0 = var == 2 ? 0.5 : 0.0;
+                const polvis_render_params rp = variant_params(var, mode, overlay, k);
+                if (mode == POLVIS_MODE_SANITY || !variant_matters(var, mode))
+                    continue; /* SANITY: scalar in every form */
+                if (mode >= POLVIS_MODE_AOLP)
+                    polvis__soa_wheel(&soa, rp.wheel, n);
                 for (isa = POLVIS__ISA_SSE2; isa < POLVIS__ISA_COUNT; isa++) {
                     if (!polvis__isa_available(isa))
                         continue;
