@@ -10,6 +10,7 @@
  * SPDX-License-Identifier: MIT
  */
 #include "polvis_internal.h"
+#include "polvis_reduce.h"
 
 /* ---- Spec 16: polariser simulation and intensity ------------------------------------------------ */
 
@@ -143,107 +144,165 @@ static double polvis__delta(const polvis_layout *lay, uint32_t i)
     return (l[i + 1] - l[i - 1]) / 2.0;
 }
 
-/* Reads channel i of pixel (x, y) with the handedness sign (spec 2.5) and filters it. */
-static double polvis__channel_I(const polvis_layout *lay, const polvis__filt *f,
-                                const polvis_plane *planes, uint32_t i, uint32_t x, uint32_t y)
+/* The components (bit k = S_k) that the filter's formula reads (polvis__transmit). */
+static unsigned polvis__needs(uint32_t filter)
 {
-    double comp[4];
+    switch (filter) {
+    case POLVIS_FILTER_NONE: return 1u;
+    case POLVIS_FILTER_CIRCULAR_RIGHT:
+    case POLVIS_FILTER_CIRCULAR_LEFT: return 9u;
+    default: return 7u; /* LINEAR, IMAX, IMIN, DIFFUSE, SPECULAR */
+    }
+}
+
+/* The filtered intensity of channel i (16.1-16.3, 23.1) of the n <= POLVIS__BLOCK pixels of row y from
+ * column x0 into t: the components read with the handedness sign (spec 2.5), an absent one 0; each
+ * pixel's operations those of polvis__transmit, in its order. */
+static void polvis__channel_block(const polvis_layout *lay, const polvis__filt *f,
+                                  const polvis_plane *planes, uint32_t i, uint32_t x0, uint32_t y,
+                                  size_t n, double *t)
+{
+    double comp[4][POLVIS__BLOCK];
+    const unsigned need = polvis__needs(f->filter);
+    size_t p;
     uint32_t k;
     for (k = 0; k < 4; k++) {
         const int32_t idx = lay->index[(size_t)k * lay->n + i];
-        comp[k] = idx < 0 ? 0.0 : polvis__sample_at(&planes[idx], x, y);
+        if ((need & (1u << k)) == 0u)
+            continue;
+        if (idx < 0) {
+            for (p = 0; p < n; p++)
+                comp[k][p] = 0.0;
+        } else {
+            polvis__load(&planes[idx], x0, y, n, comp[k]);
+        }
     }
-    if (lay->handedness < 0 && lay->index[(size_t)3 * lay->n + i] >= 0)
-        comp[3] = -comp[3];
-    return polvis__transmit(f, comp[0], comp[1], comp[2], comp[3]);
+    if ((need & 8u) != 0u && lay->handedness < 0 && lay->index[(size_t)3 * lay->n + i] >= 0)
+        for (p = 0; p < n; p++)
+            comp[3][p] = -comp[3][p];
+    for (p = 0; p < n; p++)
+        t[p] = polvis__transmit(f, comp[0][p], need & 2u ? comp[1][p] : 0.0, need & 2u ? comp[2][p] : 0.0,
+                                need & 8u ? comp[3][p] : 0.0);
 }
 
+/* Codes of n pixels of linear RGB v (f->k * v, clamp01 inside the encoder, spec 11.1) into out. */
+static void polvis__filter_encode(const polvis__filt *f, double v[3][POLVIS__BLOCK], size_t n, uint8_t *out)
+{
+    size_t p;
+    int c;
+    for (p = 0; p < n; p++)
+        for (c = 0; c < 3; c++)
+            out[3 * p + c] = polvis_encode_srgb8(f->k * v[c][p]);
+}
+
+/* (16.6) the spectral colour of n pixels of row y from x0 (ysum != 0: a channel lies in 360..830 nm).
+ * Zero weights are omitted (spec 4.5); the sums run over the channels in order. */
+static void polvis__spectral_block(const polvis_layout *lay, const polvis__filt *f,
+                                   const polvis_plane *planes, double ysum, uint32_t x0, uint32_t y,
+                                   size_t n, uint8_t *out)
+{
+    double xyz[3][POLVIS__BLOCK], v[3][POLVIS__BLOCK], t[POLVIS__BLOCK];
+    int started[3] = { 0, 0, 0 };
+    uint32_t i;
+    size_t p;
+    int m;
+    for (m = 0; m < 3; m++)
+        for (p = 0; p < n; p++)
+            xyz[m][p] = 0.0;
+    for (i = 0; i < lay->n; i++) {
+        const double l = lay->lambda_nm[i], d = polvis__delta(lay, i);
+        double w[3];
+        w[0] = polvis__cie_xbar(l) * d;
+        w[1] = polvis_cie_ybar(l) * d;
+        w[2] = polvis__cie_zbar(l) * d;
+        if (w[0] == 0.0 && w[1] == 0.0 && w[2] == 0.0)
+            continue;
+        polvis__channel_block(lay, f, planes, i, x0, y, n, t);
+        for (m = 0; m < 3; m++) {
+            if (w[m] == 0.0)
+                continue;
+            for (p = 0; p < n; p++)
+                xyz[m][p] = started[m] ? xyz[m][p] + w[m] * t[p] : w[m] * t[p];
+            started[m] = 1;
+        }
+    }
+    for (p = 0; p < n; p++) {
+        for (m = 0; m < 3; m++)
+            xyz[m][p] = xyz[m][p] / ysum;
+        for (m = 0; m < 3; m++)
+            v[m][p] = (polvis__xyz_rgb[m][0] * xyz[0][p] + polvis__xyz_rgb[m][1] * xyz[1][p])
+                      + polvis__xyz_rgb[m][2] * xyz[2][p];
+    }
+    polvis__filter_encode(f, v, n, out);
+}
+
+/* (16.4) n pixels of row y from x0 of any other layout: RGB per channel, XYZ through the matrix of
+ * (16.5), else the grey sum of c_i * I_i over the non-zero c_i, left to right (16.4c; spec 4.5 "Zero
+ * weights"), over sum c. */
+static void polvis__display_block(const polvis_layout *lay, const polvis__filt *f,
+                                  const polvis_plane *planes, uint32_t x0, uint32_t y, size_t n,
+                                  uint8_t *out)
+{
+    const int colour = lay->kind == POLVIS_LAYOUT_RGB || lay->kind == POLVIS_LAYOUT_XYZ;
+    double ich[3][POLVIS__BLOCK], v[3][POLVIS__BLOCK], t[POLVIS__BLOCK], gsum[POLVIS__BLOCK];
+    int first = 1;
+    uint32_t i;
+    size_t p;
+    int m;
+    for (p = 0; p < n; p++)
+        gsum[p] = 0.0;
+    for (i = 0; i < lay->n; i++) {
+        if (!colour && lay->c[i] == 0.0)
+            continue;
+        polvis__channel_block(lay, f, planes, i, x0, y, n, colour ? ich[i] : t); /* RGB, XYZ: n = 3 */
+        if (colour)
+            continue;
+        for (p = 0; p < n; p++) {
+            const double term = lay->c[i] * t[p];
+            gsum[p] = first ? term : gsum[p] + term;
+        }
+        first = 0;
+    }
+    for (p = 0; p < n; p++) {
+        if (lay->kind == POLVIS_LAYOUT_RGB) {
+            for (m = 0; m < 3; m++)
+                v[m][p] = ich[m][p];
+        } else if (lay->kind == POLVIS_LAYOUT_XYZ) {
+            for (m = 0; m < 3; m++)
+                v[m][p] = (polvis__xyz_rgb[m][0] * ich[0][p] + polvis__xyz_rgb[m][1] * ich[1][p])
+                          + polvis__xyz_rgb[m][2] * ich[2][p];
+        } else {
+            v[0][p] = v[1][p] = v[2][p] = gsum[p] / lay->c_sum;
+        }
+    }
+    polvis__filter_encode(f, v, n, out);
+}
+
+/* Rows are done in blocks of POLVIS__BLOCK pixels, each sample read once (polvis_reduce.h's loader). */
 polvis_result polvis_filter_render(const polvis_layout *lay, const polvis_filter_params *params,
                                    const polvis_plane *planes, size_t plane_count, uint32_t width,
                                    uint32_t rows, uint8_t *rgb8, ptrdiff_t rgb_stride)
 {
     polvis__filt f;
     polvis_result rc;
+    double ysum = 0.0;
     uint32_t x, y, i;
     if (params == NULL || !polvis__filter_args_ok(lay, planes, plane_count, width, rows, rgb8, rgb_stride))
         return POLVIS_ERR_INVALID_ARGUMENT;
     rc = polvis__filter_get(params, &f);
     if (rc != POLVIS_OK)
         return rc;
-    if (lay->kind == POLVIS_LAYOUT_SPECTRAL) {
-        /* (16.6): the spectral colour, unless no channel lies in 360..830 nm (then grey, 16.4) */
-        double ysum = 0.0;
+    if (lay->kind == POLVIS_LAYOUT_SPECTRAL) /* (16.6), unless no channel lies in 360..830 nm (16.4) */
         for (i = 0; i < lay->n; i++)
             ysum += polvis_cie_ybar(lay->lambda_nm[i]) * polvis__delta(lay, i);
-        if (ysum != 0.0) {
-            for (y = 0; y < rows; y++) {
-                uint8_t *out = rgb8 + (ptrdiff_t)y * rgb_stride;
-                for (x = 0; x < width; x++) {
-                    double xyz[3] = { 0.0, 0.0, 0.0 }, v[3];
-                    int started[3] = { 0, 0, 0 };
-                    for (i = 0; i < lay->n; i++) {
-                        const double l = lay->lambda_nm[i], d = polvis__delta(lay, i);
-                        double w[3], t;
-                        int m;
-                        w[0] = polvis__cie_xbar(l) * d;
-                        w[1] = polvis_cie_ybar(l) * d;
-                        w[2] = polvis__cie_zbar(l) * d;
-                        if (w[0] == 0.0 && w[1] == 0.0 && w[2] == 0.0)
-                            continue;
-                        t = polvis__channel_I(lay, &f, planes, i, x, y);
-                        for (m = 0; m < 3; m++) {
-                            if (w[m] == 0.0)
-                                continue; /* zero weights omitted (spec 4.5) */
-                            xyz[m] = started[m] ? xyz[m] + w[m] * t : w[m] * t;
-                            started[m] = 1;
-                        }
-                    }
-                    for (i = 0; i < 3; i++)
-                        xyz[i] = xyz[i] / ysum;
-                    for (i = 0; i < 3; i++)
-                        v[i] = (polvis__xyz_rgb[i][0] * xyz[0] + polvis__xyz_rgb[i][1] * xyz[1])
-                               + polvis__xyz_rgb[i][2] * xyz[2];
-                    for (i = 0; i < 3; i++)
-                        out[3 * x + i] = polvis_encode_srgb8(f.k * v[i]);
-                }
-            }
-            return POLVIS_OK;
-        }
-    }
     for (y = 0; y < rows; y++) {
         uint8_t *out = rgb8 + (ptrdiff_t)y * rgb_stride;
-        for (x = 0; x < width; x++) {
-            double ich[3] = { 0.0, 0.0, 0.0 }, v[3];
-            double gsum = 0.0;
-            int first = 1;
-            for (i = 0; i < lay->n; i++) {
-                double t;
-                if (lay->kind != POLVIS_LAYOUT_RGB && lay->kind != POLVIS_LAYOUT_XYZ
-                    && lay->c[i] == 0.0)
-                    continue; /* a zero grey weight is omitted (spec 4.5 "Zero weights") */
-                t = polvis__channel_I(lay, &f, planes, i, x, y);
-                if (lay->kind == POLVIS_LAYOUT_RGB || lay->kind == POLVIS_LAYOUT_XYZ) {
-                    ich[i] = t;
-                } else {
-                    /* (16.4c): sum of c_i * I_i, left to right, over non-zero c_i */
-                    const double term = lay->c[i] * t;
-                    gsum = first ? term : gsum + term;
-                    first = 0;
-                }
-            }
-            if (lay->kind == POLVIS_LAYOUT_RGB) {
-                v[0] = ich[0];
-                v[1] = ich[1];
-                v[2] = ich[2];
-            } else if (lay->kind == POLVIS_LAYOUT_XYZ) {
-                for (i = 0; i < 3; i++)
-                    v[i] = (polvis__xyz_rgb[i][0] * ich[0] + polvis__xyz_rgb[i][1] * ich[1])
-                           + polvis__xyz_rgb[i][2] * ich[2];
-            } else {
-                v[0] = v[1] = v[2] = gsum / lay->c_sum;
-            }
-            for (i = 0; i < 3; i++)
-                out[3 * x + i] = polvis_encode_srgb8(f.k * v[i]); /* clamp01 inside (spec 11.1) */
+        for (x = 0; x < width; x += POLVIS__BLOCK) {
+            const size_t n = width - x < POLVIS__BLOCK ? width - x : POLVIS__BLOCK;
+            if (lay->kind == POLVIS_LAYOUT_SPECTRAL && ysum != 0.0)
+                polvis__spectral_block(lay, &f, planes, ysum, x, y, n, out + (size_t)3 * x);
+            else
+                polvis__display_block(lay, &f, planes, x, y, n, out + (size_t)3 * x);
         }
     }
     return POLVIS_OK;
