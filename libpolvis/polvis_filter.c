@@ -11,6 +11,7 @@
  */
 #include "polvis_internal.h"
 #include "polvis_reduce.h"
+#include "polvis_simd.h"
 
 /* ---- Spec 16: polariser simulation and intensity ------------------------------------------------ */
 
@@ -185,14 +186,11 @@ static void polvis__channel_block(const polvis_layout *lay, const polvis__filt *
                                 need & 8u ? comp[3][p] : 0.0);
 }
 
-/* Codes of n pixels of linear RGB v (f->k * v, clamp01 inside the encoder, spec 11.1) into out. */
+/* Codes of n pixels of linear RGB v (f->k * v, clamp01 inside the encoder, spec 11.1) into out, with
+ * the kernel form of the batch calls (polvis_simd.h). */
 static void polvis__filter_encode(const polvis__filt *f, double v[3][POLVIS__BLOCK], size_t n, uint8_t *out)
 {
-    size_t p;
-    int c;
-    for (p = 0; p < n; p++)
-        for (c = 0; c < 3; c++)
-            out[3 * p + c] = polvis_encode_srgb8(f->k * v[c][p]);
+    polvis__encode_block_isa(polvis__isa(), f->k, v, n, out);
 }
 
 /* (16.6) the spectral colour of n pixels of row y from x0 (ysum != 0: a channel lies in 360..830 nm).

@@ -262,6 +262,27 @@ void POLVIS__K(polvis__linear_block)(const polvis_render_params *params, const p
     }
 }
 
+/* The codes (spec R13) of n <= POLVIS__BLOCK values of each of 3 channels, already clamped to [0, 1],
+ * into rgb[3p + c]. */
+static POLVIS__INLINE void polvis__k_encode3(double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb)
+{
+#if KW == 4
+    int32_t codes[3][POLVIS__BLOCK];
+    size_t p;
+    int i;
+    for (p = 0; p < n; p += KW)
+        for (i = 0; i < 3; i++)
+            polvis__k_encode(k_loadu(v[i] + p), codes[i] + p);
+    for (p = 0; p < n; p++) {
+        rgb[3 * p] = (uint8_t)codes[0][p];
+        rgb[3 * p + 1] = (uint8_t)codes[1][p];
+        rgb[3 * p + 2] = (uint8_t)codes[2][p];
+    }
+#else
+    polvis__encode_rgb(v, n, rgb);
+#endif
+}
+
 /* SANITY never comes here: polvis_render.c shades it with the scalar form, which is faster for its
  * flags and grey values. */
 void POLVIS__K(polvis__shade_block)(const polvis_render_params *params, const polvis__soa *soa,
@@ -270,23 +291,21 @@ void POLVIS__K(polvis__shade_block)(const polvis_render_params *params, const po
     double v[3][POLVIS__BLOCK];
     (void)causes;
     POLVIS__K(polvis__linear_block)(params, soa, n, v);
-#if KW == 4
-    {
-        int32_t codes[3][POLVIS__BLOCK];
-        size_t p;
-        int i;
-        for (p = 0; p < n; p += KW)
-            for (i = 0; i < 3; i++)
-                polvis__k_encode(k_loadu(v[i] + p), codes[i] + p);
-        for (p = 0; p < n; p++) {
-            rgb[3 * p] = (uint8_t)codes[0][p];
-            rgb[3 * p + 1] = (uint8_t)codes[1][p];
-            rgb[3 * p + 2] = (uint8_t)codes[2][p];
-        }
-    }
-#else
-    polvis__encode_rgb(v, n, rgb);
-#endif
+    polvis__k_encode3(v, n, rgb);
+}
+
+/* polvis_encode_srgb8 (clamp01, then R13) of k * v[c][p] for n <= POLVIS__BLOCK pixels into
+ * rgb[3p + c]: the filter images' encoder (polvis_filter.c). v is overwritten. */
+void POLVIS__K(polvis__encode_block)(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb)
+{
+    size_t p, m;
+    int i;
+    for (m = n; m % KW != 0; m++) /* whole vectors: the lanes after n are encoded, not stored */
+        v[0][m] = v[1][m] = v[2][m] = 0.0;
+    for (p = 0; p < m; p += KW)
+        for (i = 0; i < 3; i++)
+            k_storeu(v[i] + p, polvis__k_clamp01(k_mul(k_set1(k), k_loadu(v[i] + p))));
+    polvis__k_encode3(v, n, rgb);
 }
 
 #endif /* POLVIS_KERN_H */

@@ -185,6 +185,26 @@ void polvis__reduce_block_isa(int isa, const polvis__red *red, const polvis_plan
     polvis__reduce_block(red, planes, x0, y, n, reduced, causes);
 }
 
+void polvis__encode_block_isa(int isa, double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb)
+{
+    size_t p;
+    int c;
+#if POLVIS__HAVE_X86 && defined(__SSE2__)
+    if (isa == POLVIS__ISA_AVX2) {
+        polvis__encode_block_avx2(k, v, n, rgb);
+        return;
+    }
+    if (isa == POLVIS__ISA_SSE2) {
+        polvis__encode_block_sse2(k, v, n, rgb);
+        return;
+    }
+#endif
+    (void)isa;
+    for (p = 0; p < n; p++)
+        for (c = 0; c < 3; c++)
+            rgb[3 * p + c] = polvis_encode_srgb8(k * v[c][p]);
+}
+
 /* A block of n <= POLVIS__BLOCK records already in soa, with a vector form; not for SANITY, which
  * every form shades with the scalar polvis__shade_run (its outputs are flag colours and the grey,
  * mostly 0, which the scalar encoder's shortcuts handle faster than a vector form). An AoLP mode first

@@ -80,6 +80,8 @@ void polvis__reduce_block_avx2(const polvis__red *red, const polvis_plane *plane
                                uint32_t y, size_t n, double *reduced, uint8_t *causes);
 void polvis__shade_block_avx2(const polvis_render_params *params, const polvis__soa *soa,
                               const uint8_t *causes, size_t n, uint8_t *rgb);
+void polvis__encode_block_sse2(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
+void polvis__encode_block_avx2(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
 #else
 #define POLVIS__HAVE_X86 0
 #endif
@@ -88,5 +90,9 @@ void polvis__shade_block_avx2(const polvis_render_params *params, const polvis__
  * POLVIS__BLOCK records, AoS as polvis_reduce writes them) with the form `isa`. */
 void polvis__reduce_block_isa(int isa, const polvis__red *red, const polvis_plane *planes,
                               uint32_t x0, uint32_t y, size_t n, double *reduced, uint8_t *causes);
+
+/* polvis_encode_srgb8(k * v[c][p]) into rgb[3p + c] for n <= POLVIS__BLOCK pixels with the form isa
+ * (v is overwritten): the filter images' encoder. */
+void polvis__encode_block_isa(int isa, double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
 
 #endif /* POLVIS_SIMD_H */

@@ -169,6 +169,21 @@ static uint8_t diff_rule(const polvis_filter_params *fp, const double *vals, siz
     return polvis_encode_srgb8(fp->exposure * i);
 }
 
+/* Every byte of got (DIFF_W x DIFF_H RGB8) against diff_rule. */
+static void diff_compare(const polvis_filter_params *fp, const double *vals, size_t px, int rgb, int left,
+                         const uint8_t *got, int isa)
+{
+    size_t p;
+    int c;
+    for (p = 0; p < px; p++)
+        for (c = 0; c < 3; c++) {
+            const uint8_t want = diff_rule(fp, vals, px, rgb, left, p, rgb ? c : 0);
+            if (got[3 * p + (size_t)c] != want)
+                fail_msg("%s layout rgb %d left %d filter %u: pixel %zu channel %d is %u, rule %u",
+                         polvis__isa_name(isa), rgb, left, fp->filter, p, c, got[3 * p + (size_t)c], want);
+        }
+}
+
 static void filter_render_equals_the_rule_per_pixel(void **state_)
 {
     static const char *const rgb_names[] = { "S0.R", "S0.G", "S0.B", "S1.R", "S1.G", "S1.B",
@@ -185,8 +200,8 @@ static void filter_render_equals_the_rule_per_pixel(void **state_)
     static float f[12 * DIFF_W * DIFF_H];
     static uint8_t got[DIFF_W * DIFF_H * 3];
     polvis_plane planes[12];
-    int lay_i, type_i, rep;
-    size_t ci, p, k;
+    int lay_i, type_i, rep, isa;
+    size_t ci, k;
     (void)state_;
     for (rep = 0; rep < 4; rep++)
     for (lay_i = 0; lay_i < 3; lay_i++) { /* RGB; mono right-handed; mono left-handed */
@@ -216,22 +231,20 @@ static void filter_render_equals_the_rule_per_pixel(void **state_)
                 fp.filter = cases[ci].filter;
                 fp.angle_deg = cases[ci].angle;
                 fp.exposure = cases[ci].k;
-                memset(got, 0xa5, sizeof got);
-                assert_result(polvis_filter_render(lay, &fp, planes, (size_t)comps, DIFF_W, DIFF_H, got,
-                                                   DIFF_W * 3), POLVIS_OK);
-                for (p = 0; p < px; p++) {
-                    int c;
-                    for (c = 0; c < 3; c++) {
-                        const uint8_t want = diff_rule(&fp, vals, px, rgb, left, p, rgb ? c : 0);
-                        if (got[3 * p + (size_t)c] != want)
-                            fail_msg("layout %d type %d filter %u: pixel %zu channel %d is %u, rule %u", lay_i,
-                                     type_i, fp.filter, p, c, got[3 * p + (size_t)c], want);
-                    }
+                for (isa = 0; isa < POLVIS__ISA_COUNT; isa++) { /* every kernel form's encoder */
+                    if (!polvis__isa_available(isa))
+                        continue;
+                    assert_int_equal(polvis__isa_force(isa), 0);
+                    memset(got, 0xa5, sizeof got);
+                    assert_result(polvis_filter_render(lay, &fp, planes, (size_t)comps, DIFF_W, DIFF_H, got,
+                                                       DIFF_W * 3), POLVIS_OK);
+                    diff_compare(&fp, vals, px, rgb, left, got, isa);
                 }
             }
         }
         polvis_layout_destroy(lay);
     }
+    assert_int_equal(polvis__isa_force(-1), 0);
 }
 
 int main(void)
