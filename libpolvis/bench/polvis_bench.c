@@ -21,7 +21,10 @@
 #include "polvis.h"
 #include "polvis_simd.h" /* the internal hook polvis__isa_force (static library) */
 
-#define NSHADE 15
+#define NSHADE 30 /* every mode (10) x overlay (3) */
+#define KK_MANY (NSHADE + 1)   /* kernel index of polvis_shade_many */
+#define KK_RENDER (NSHADE + 2) /* of polvis_render */
+#define NKERNEL (NSHADE + 3)
 
 static double now(void)
 {
@@ -46,7 +49,7 @@ static double best_memcpy(void *dst, const void *src, size_t bytes, int reps)
     return best;
 }
 
-/* Everything one run measures: the image, the reduced buffers, the 15 outputs, the timings. */
+/* Everything one run measures: the image, the reduced buffers, the NSHADE outputs, the timings. */
 typedef struct bench {
     uint32_t w, h;
     int reps;
@@ -60,9 +63,9 @@ typedef struct bench {
     polvis_render_params p[NSHADE];
     polvis_shade_output out[NSHADE];
     const polvis_shade_output *outp[NSHADE];
-    /* [kernel][isa]: 0 reduce, 1..15 shades, 16 shade_many (all 15), 17 render top/direct */
-    double t[18][POLVIS__ISA_COUNT];
-    int same[18][POLVIS__ISA_COUNT];
+    /* [kernel][isa]: 0 reduce, 1..NSHADE shades, KK_MANY shade_many (all of them), KK_RENDER render top/direct */
+    double t[NKERNEL][POLVIS__ISA_COUNT];
+    int same[NKERNEL][POLVIS__ISA_COUNT];
     double mc_reduce, mc_shade;
 } bench;
 
@@ -142,12 +145,12 @@ static int bench_image(bench *b)
     return polvis_layout_create(NULL, names, 12, &b->layout, NULL, 0) != POLVIS_OK;
 }
 
-/* The 15 shades (5 modes x 3 overlays), each into its own part of rgb. */
+/* The 30 shades (10 modes x 3 overlays, spec 1.2 defaults), each into its own part of rgb. */
 static void bench_outputs(bench *b)
 {
     uint32_t mode, overlay;
     int j;
-    for (j = 0, mode = POLVIS_MODE_DOP; mode <= POLVIS_MODE_SANITY; mode++)
+    for (j = 0, mode = POLVIS_MODE_DOP; mode <= POLVIS_MODE_AOLP_DOLP; mode++)
         for (overlay = POLVIS_OVERLAY_NONE; overlay <= POLVIS_OVERLAY_LUMINANCE; overlay++, j++) {
             polvis_render_params_init(&b->p[j]);
             b->p[j].mode = mode;
@@ -168,7 +171,7 @@ static polvis_result bench_kernel(bench *b, int kk)
     if (kk <= NSHADE)
         return polvis_shade(&b->p[kk - 1], b->red, b->causes, b->w, b->h, b->out[kk - 1].rgb8,
                             b->out[kk - 1].rgb_stride, NULL);
-    if (kk == 16)
+    if (kk == KK_MANY)
         return polvis_shade_many(b->outp, NSHADE, b->red, b->causes, b->w, b->h, NULL);
     return polvis_render(b->layout, &b->p[4], b->planes, 12, b->w, b->h, b->rgb, (ptrdiff_t)b->w * 3, NULL);
 }
@@ -190,7 +193,7 @@ static void bench_compare(bench *b, int kk, int isa)
             memcpy(o0, o, px * 3);
         else
             b->same[kk][isa] = memcmp(o0, o, px * 3) == 0;
-    } else if (kk == 16) {
+    } else if (kk == KK_MANY) {
         b->same[kk][isa] = memcmp(b->rgb0, b->rgb, px * 3 * NSHADE) == 0;
     } else {
         b->same[kk][isa] = memcmp(b->rgb0 + 4 * px * 3, b->rgb, px * 3) == 0;
@@ -205,13 +208,13 @@ static int bench_time(bench *b)
     if (polvis_reduce(b->layout, b->planes, 12, b->w, b->h, b->red, b->causes) != POLVIS_OK)
         return 1;
     for (isa = 0; isa < POLVIS__ISA_COUNT; isa++) {
-        for (kk = 0; kk < 18; kk++) {
+        for (kk = 0; kk < NKERNEL; kk++) {
             b->t[kk][isa] = -1.0;
             b->same[kk][isa] = 1;
         }
         if (polvis__isa_force(isa) != 0)
             continue;
-        for (kk = 0; kk < 18; kk++) {
+        for (kk = 0; kk < NKERNEL; kk++) {
             double best = 1e30;
             for (r = 0; r < b->reps; r++) {
                 double t0 = now(), dt;
@@ -273,8 +276,8 @@ static void print_row(const bench *b, int kk)
                  polvis_overlay_name(b->p[kk - 1].overlay));
         target = 10.0;
         mc = b->mc_shade;
-    } else if (kk == 16) {
-        snprintf(label, sizeof label, "polvis_shade_many (15 outputs)");
+    } else if (kk == KK_MANY) {
+        snprintf(label, sizeof label, "polvis_shade_many (%d outputs)", NSHADE);
         target = 10.0 * NSHADE;
         mc = b->mc_shade;
     } else {
@@ -299,16 +302,16 @@ static int print_table(const bench *b)
 {
     int kk, isa;
     print_header(b);
-    for (kk = 0; kk < 18; kk++)
+    for (kk = 0; kk < NKERNEL; kk++)
         print_row(b, kk);
-    for (kk = 0; kk < 18; kk++)
+    for (kk = 0; kk < NKERNEL; kk++)
         for (isa = 0; isa < POLVIS__ISA_COUNT; isa++)
             if (!b->same[kk][isa]) {
                 printf("\nFAILED: a vector form's output differs from the scalar form's (marked !)\n");
                 return 1;
             }
     printf("\nEvery vector form's output is the scalar form's, byte for byte. Targets (issue 11): reduce"
-           " <= 20, each shade <= 10 ns/pixel; polvis_render = reduce + one shade; shade_many = 15"
+           " <= 20, each shade <= 10 ns/pixel; polvis_render = reduce + one shade; shade_many = 30"
            " shades.\nThe SSE2 reduction and the SSE2 sanity shades run the scalar code (see"
            " libpolvis/polvis_simd.h): their columns differ by measurement noise only.\n");
     return 0;
