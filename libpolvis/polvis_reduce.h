@@ -15,6 +15,7 @@
 
 #include "polvis_internal.h"
 #include "polvis_sanity.h"
+#include "polvis_simd.h"
 
 /* ---- Reading samples (spec 2.3) ---------------------------------------------------------------- */
 
@@ -112,7 +113,44 @@ static POLVIS__INLINE void polvis__store_n(const polvis__red *red, double acc[4]
             causes[p] = polvis__cause_of_bits(seen[p]);
 }
 
-/* Reduces n <= POLVIS__BLOCK pixels of row y from column x0. Arguments have been checked.
+/* The same values as polvis__store_n, in place, as the arrays of a polvis__soa whose v[0..3] are acc
+ * and v[4] yacc, padded with zeros to POLVIS__BLOCK, w not filled (polvis__soa_load's layout, without
+ * the records in between). */
+static POLVIS__INLINE void polvis__store_soa(const polvis__red *red, size_t n, polvis__soa *soa)
+{
+    const polvis_layout *lay = red->lay;
+    size_t p;
+    int k;
+    for (k = 0; k < 4; k++) {
+        double *a = soa->v[k];
+        if (red->w_inv != 0.0) {
+            const double wv = red->w_inv;
+            for (p = 0; p < n; p++)
+                a[p] = a[p] * wv;
+        } else {
+            const double ws = lay->w_sum;
+            for (p = 0; p < n; p++)
+                a[p] = a[p] / ws;
+        }
+    }
+    if (red->c_inv != 0.0) {
+        const double cv = red->c_inv;
+        for (p = 0; p < n; p++)
+            soa->v[4][p] = soa->v[4][p] * cv;
+    } else {
+        const double cs = lay->c_sum;
+        for (p = 0; p < n; p++)
+            soa->v[4][p] = soa->v[4][p] / cs;
+    }
+    for (k = 0; k < POLVIS_REDUCED_STRIDE; k++)
+        for (p = n; p < POLVIS__BLOCK; p++)
+            soa->v[k][p] = 0.0;
+    soa->wheel = POLVIS__NO_WHEEL; /* new pixels: no wheel colour yet */
+}
+
+/* Reduces n <= POLVIS__BLOCK pixels of row y from column x0. Arguments have been checked. The records
+ * go to `reduced` (AoS, as polvis_reduce writes them), or, when soa != NULL, to *soa (SoA, as the
+ * shading kernels read them; then causes is NULL): the same values.
  *
  * Per channel i (spec order): read S0..S3 (absent: 0), S3 *= h (spec R4), sanity cause (R12), then
  * acc_k += w_i * S_k,i and yacc += c_i * S0_i, sums from 0.0 left to right over the channels of non-zero
@@ -120,25 +158,28 @@ static POLVIS__INLINE void polvis__store_n(const polvis__red *red, double acc[4]
  * not read at all. */
 static POLVIS__INLINE void polvis__reduce_n(const polvis__red *red, const polvis_plane *planes,
                                             uint32_t x0, uint32_t y, size_t n, double *reduced,
-                                            uint8_t *causes)
+                                            uint8_t *causes, polvis__soa *soa)
 {
     const polvis_layout *lay = red->lay;
     const uint32_t nch = lay->n, comps = lay->components;
     const int32_t *index = lay->index;
     const int negate = lay->handedness < 0;
     double s[4][POLVIS__BLOCK];
-    double acc[4][POLVIS__BLOCK];
-    double yacc[POLVIS__BLOCK];
+    double acc_aos[4][POLVIS__BLOCK], yacc_aos[POLVIS__BLOCK];
+    double(*acc)[POLVIS__BLOCK] = soa != NULL ? soa->v : acc_aos;
+    double *yacc = soa != NULL ? soa->v[4] : yacc_aos;
     uint64_t seen[POLVIS__BLOCK]; /* bit c: some channel has cause c */
     int zeroed[4] = { 0, 0, 0, 0 }; /* s[k] holds n zeros */
     uint32_t i, k;
     size_t p;
 
     for (p = 0; p < n; p++) {
-        seen[p] = 0;
         acc[0][p] = acc[1][p] = acc[2][p] = acc[3][p] = 0.0;
         yacc[p] = 0.0;
     }
+    if (causes != NULL)
+        for (p = 0; p < n; p++)
+            seen[p] = 0;
     for (i = 0; i < nch; i++) {
         const double wi = lay->w[i], ci = lay->c[i];
         if (causes == NULL && wi == 0.0 && ci == 0.0)
@@ -183,7 +224,10 @@ static POLVIS__INLINE void polvis__reduce_n(const polvis__red *red, const polvis
             for (p = 0; p < n; p++)
                 yacc[p] += ci * s[0][p];
     }
-    polvis__store_n(red, acc, yacc, seen, n, reduced, causes);
+    if (soa != NULL)
+        polvis__store_soa(red, n, soa);
+    else
+        polvis__store_n(red, acc, yacc, seen, n, reduced, causes);
 }
 
 #endif /* POLVIS_REDUCE_H */

@@ -205,6 +205,20 @@ void polvis__encode_block_isa(int isa, double k, double v[3][POLVIS__BLOCK], siz
             rgb[3 * p + c] = polvis_encode_srgb8(k * v[c][p]);
 }
 
+/* The same records as polvis__reduce_block_isa, into soa (for the shading kernels of a vector form). */
+static void polvis__reduce_soa_isa(int isa, const polvis__red *red, const polvis_plane *planes,
+                                   uint32_t x0, uint32_t y, size_t n, polvis__soa *soa)
+{
+#if POLVIS__HAVE_X86 && defined(__SSE2__)
+    if (isa == POLVIS__ISA_AVX2) {
+        polvis__reduce_block_soa_avx2(red, planes, x0, y, n, soa);
+        return;
+    }
+#endif
+    (void)isa;
+    polvis__reduce_block_soa(red, planes, x0, y, n, soa);
+}
+
 /* A block of n <= POLVIS__BLOCK records already in soa, with a vector form; not for SANITY, which
  * every form shades with the scalar polvis__shade_run (its outputs are flag colours and the grey,
  * mostly 0, which the scalar encoder's shortcuts handle faster than a vector form). An AoLP mode first
@@ -486,13 +500,14 @@ polvis_result polvis_render(const polvis_layout *layout, const polvis_render_par
                             polvis_sanity_counts *counts)
 {
     double red[POLVIS__BLOCK * POLVIS_REDUCED_STRIDE];
-    uint8_t cz[POLVIS__BLOCK];
+    uint8_t cz[POLVIS__BLOCK], *cause;
+    polvis__soa soa;
     polvis_render_params full;
     const polvis_render_params *params = &full;
     polvis__red ctx;
     polvis__blocks it;
     polvis_result rc;
-    int isa;
+    int isa, direct;
     if (in == NULL || !polvis__rgb_ok(rgb8, rgb_stride, width, rows))
         return POLVIS_ERR_INVALID_ARGUMENT;
     rc = polvis__check_planes(layout, planes, plane_count, width, rows);
@@ -503,13 +518,23 @@ polvis_result polvis_render(const polvis_layout *layout, const polvis_render_par
         return rc;
     if (!polvis__counts_ok(counts, params->min_s0))
         return POLVIS_ERR_BAD_PARAM;
+    /* The causes reach the output only in SANITY (spec R12) and the counts: without both, the
+     * reduction skips them (and the channels of weights 0 and 0), which changes no reduced value,
+     * and a vector form reduces straight into the arrays its shading reads (no records between). */
+    cause = params->mode == POLVIS_MODE_SANITY || counts != NULL ? cz : NULL;
     polvis__red_init(&ctx, layout);
     polvis__blocks_init(&it, width, rows);
     isa = polvis__isa();
+    direct = cause == NULL && isa != POLVIS__ISA_SCALAR && polvis__vector_mode(params);
     while (polvis__blocks_next(&it)) {
-        polvis__reduce_block_isa(isa, &ctx, planes, it.x, it.y, it.n, red, cz);
-        polvis__shade_isa(isa, params, red, cz, it.n,
-                          rgb8 + (ptrdiff_t)it.y * rgb_stride + (size_t)3 * it.x);
+        uint8_t *out = rgb8 + (ptrdiff_t)it.y * rgb_stride + (size_t)3 * it.x;
+        if (direct) {
+            polvis__reduce_soa_isa(isa, &ctx, planes, it.x, it.y, it.n, &soa);
+            polvis__shade_soa(isa, params, &soa, NULL, it.n, out);
+            continue;
+        }
+        polvis__reduce_block_isa(isa, &ctx, planes, it.x, it.y, it.n, red, cause);
+        polvis__shade_isa(isa, params, red, cause, it.n, out);
         if (counts != NULL)
             polvis__count(counts, cz, red, it.n, params->min_s0);
     }

@@ -58,6 +58,11 @@ void polvis__soa_load(const double *reduced, size_t n, polvis__soa *soa);
  * it holds that wheel already: the outputs of one block that use the same wheel compute it once. */
 void polvis__soa_wheel(polvis__soa *soa, uint32_t wheel, size_t n);
 
+/* The records polvis__reduce_block would write (n <= POLVIS__BLOCK), straight into soa as
+ * polvis__soa_load would hold them (polvis_reduce.h; the scalar form, in polvis_weights.c). */
+void polvis__reduce_block_soa(const polvis__red *red, const polvis_plane *planes, uint32_t x0,
+                              uint32_t y, size_t n, polvis__soa *soa);
+
 /* spec R13 for n values already clamped to [0, 1] (clamp01 applied, no NaN): codes of
  * v[0][p], v[1][p], v[2][p] into rgb[3p], rgb[3p + 1], rgb[3p + 2]. Without branches on the data
  * except the guard-band case, which calls pow as polvis_encode_srgb8 does (polvis_pixel.c). */
@@ -78,6 +83,8 @@ void polvis__linear_block_avx2(const polvis_render_params *params, const polvis_
                                size_t n, double v[3][POLVIS__BLOCK]);
 void polvis__reduce_block_avx2(const polvis__red *red, const polvis_plane *planes, uint32_t x0,
                                uint32_t y, size_t n, double *reduced, uint8_t *causes);
+void polvis__reduce_block_soa_avx2(const polvis__red *red, const polvis_plane *planes, uint32_t x0,
+                                   uint32_t y, size_t n, polvis__soa *soa);
 void polvis__shade_block_avx2(const polvis_render_params *params, const polvis__soa *soa,
                               const uint8_t *causes, size_t n, uint8_t *rgb);
 void polvis__encode_block_sse2(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);

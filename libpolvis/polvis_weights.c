@@ -321,7 +321,17 @@ void polvis__reduce_block(const polvis__red *red, const polvis_plane *planes, ui
                           uint32_t y, size_t n, double *reduced, uint8_t *causes)
 {
     if (n == POLVIS__BLOCK)
-        polvis__reduce_n(red, planes, x0, y, POLVIS__BLOCK, reduced, causes);
+        polvis__reduce_n(red, planes, x0, y, POLVIS__BLOCK, reduced, causes, NULL);
     else
-        polvis__reduce_n(red, planes, x0, y, n, reduced, causes);
+        polvis__reduce_n(red, planes, x0, y, n, reduced, causes, NULL);
+}
+
+/* The same records as polvis__reduce_block, into a polvis__soa (polvis_simd.h). */
+void polvis__reduce_block_soa(const polvis__red *red, const polvis_plane *planes, uint32_t x0,
+                              uint32_t y, size_t n, polvis__soa *soa)
+{
+    if (n == POLVIS__BLOCK)
+        polvis__reduce_n(red, planes, x0, y, POLVIS__BLOCK, NULL, NULL, soa);
+    else
+        polvis__reduce_n(red, planes, x0, y, n, NULL, NULL, soa);
 }
