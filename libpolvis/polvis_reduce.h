@@ -125,7 +125,7 @@ static POLVIS__INLINE void polvis__store_soa(const polvis__red *red, size_t n, p
         double *a = soa->v[k];
         if (red->w_inv != 0.0) {
             const double wv = red->w_inv;
-            for (p = 0; p < n; p++)
+            for (p = 0; p < n && wv != 1.0; p++) /* x * 1 is x (a NaN stays a NaN) */
                 a[p] = a[p] * wv;
         } else {
             const double ws = lay->w_sum;
@@ -135,7 +135,7 @@ static POLVIS__INLINE void polvis__store_soa(const polvis__red *red, size_t n, p
     }
     if (red->c_inv != 0.0) {
         const double cv = red->c_inv;
-        for (p = 0; p < n; p++)
+        for (p = 0; p < n && cv != 1.0; p++)
             soa->v[4][p] = soa->v[4][p] * cv;
     } else {
         const double cs = lay->c_sum;
@@ -146,6 +146,22 @@ static POLVIS__INLINE void polvis__store_soa(const polvis__red *red, size_t n, p
         for (p = n; p < POLVIS__BLOCK; p++)
             soa->v[k][p] = 0.0;
     soa->wheel = POLVIS__NO_WHEEL; /* new pixels: no wheel colour yet */
+}
+
+/* One term of the sums of spec 4.5 and 9.1 for n pixels: a[p] = 0.0 + w * s[p] for the first term of a
+ * sum (*fresh, then cleared), a[p] += w * s[p] after it. The sum from 0.0, left to right, without a
+ * pass that writes the zeros first (0.0 + x is not x for x = -0: it is evaluated). */
+static POLVIS__INLINE void polvis__acc(double *a, const double *s, double w, size_t n, int *fresh)
+{
+    size_t p;
+    if (*fresh) {
+        for (p = 0; p < n; p++)
+            a[p] = 0.0 + w * s[p];
+        *fresh = 0;
+    } else {
+        for (p = 0; p < n; p++)
+            a[p] += w * s[p];
+    }
 }
 
 /* Reduces n <= POLVIS__BLOCK pixels of row y from column x0. Arguments have been checked. The records
@@ -170,13 +186,10 @@ static POLVIS__INLINE void polvis__reduce_n(const polvis__red *red, const polvis
     double *yacc = soa != NULL ? soa->v[4] : yacc_aos;
     uint64_t seen[POLVIS__BLOCK]; /* bit c: some channel has cause c */
     int zeroed[4] = { 0, 0, 0, 0 }; /* s[k] holds n zeros */
+    int fresh[5] = { 1, 1, 1, 1, 1 }; /* acc[k] (yacc for 4) has no term yet */
     uint32_t i, k;
     size_t p;
 
-    for (p = 0; p < n; p++) {
-        acc[0][p] = acc[1][p] = acc[2][p] = acc[3][p] = 0.0;
-        yacc[p] = 0.0;
-    }
     if (causes != NULL)
         for (p = 0; p < n; p++)
             seen[p] = 0;
@@ -189,8 +202,8 @@ static POLVIS__INLINE void polvis__reduce_n(const polvis__red *red, const polvis
             if (idx >= 0) {
                 polvis__load(&planes[idx], x0, y, n, s[k]);
                 zeroed[k] = 0;
-            } else if (!zeroed[k]) {
-                for (p = 0; p < n; p++)
+            } else if (!zeroed[k] && (causes != NULL || (comps & (1u << k)))) {
+                for (p = 0; p < n; p++) /* read by the causes or by the sum of component k */
                     s[k][p] = 0.0;
                 zeroed[k] = 1;
             }
@@ -201,29 +214,19 @@ static POLVIS__INLINE void polvis__reduce_n(const polvis__red *red, const polvis
         if (causes != NULL)
             polvis__cause_run(s[0], s[1], s[2], s[3], n, seen);
         /* Spec 4.5 and 9.1: terms of weight 0 are omitted, so a channel outside a CHANNEL or BAND
-         * reduction (or of grey weight 0) cannot reach the plot, not even through 0 * NaN. */
-        if (wi != 0.0 && ci != 0.0 && comps == 15u) {
-            for (p = 0; p < n; p++) {
-                acc[0][p] += wi * s[0][p];
-                acc[1][p] += wi * s[1][p];
-                acc[2][p] += wi * s[2][p];
-                acc[3][p] += wi * s[3][p];
-                yacc[p] += ci * s[0][p];
-            }
-            continue;
-        }
-        if (wi != 0.0) {
-            for (k = 0; k < 4; k++) {
-                if (!(comps & (1u << k)))
-                    continue; /* absent: the sum stays 0 + w * 0 = 0 */
-                for (p = 0; p < n; p++)
-                    acc[k][p] += wi * s[k][p];
-            }
-        }
+         * reduction (or of grey weight 0) cannot reach the plot, not even through 0 * NaN. An absent
+         * component's sum stays 0 + w * 0 = 0. */
+        if (wi != 0.0)
+            for (k = 0; k < 4; k++)
+                if (comps & (1u << k))
+                    polvis__acc(acc[k], s[k], wi, n, &fresh[k]);
         if (ci != 0.0)
-            for (p = 0; p < n; p++)
-                yacc[p] += ci * s[0][p];
+            polvis__acc(yacc, s[0], ci, n, &fresh[4]);
     }
+    for (k = 0; k < 5; k++) /* sums without a term: 0 */
+        if (fresh[k])
+            for (p = 0; p < n; p++)
+                (k < 4 ? acc[k] : yacc)[p] = 0.0;
     if (soa != NULL)
         polvis__store_soa(red, n, soa);
     else
