@@ -54,10 +54,10 @@ static POLVIS__INLINE kvd polvis__k_min1(kvd x)
 /* polvis_enc_table.h is included by polvis_kern_avx2.c itself, so that the dependency is visible in
  * the file that has it (tests/make/check_build.py reads #include lines, not #if). */
 
-/* The codes of 4 clamped values into out[0..3]: the table walk of polvis__encode with the bucket's
+/* The codes of 4 clamped values as 4 int32: the table walk of polvis__encode with the bucket's
  * first row read per lane and both band limits gathered; a value inside a guard band (rare) gets
  * polvis_encode_srgb8, i.e. pow, as in the scalar form. */
-static POLVIS__INLINE void polvis__k_encode(kvd v, int32_t *out)
+static POLVIS__INLINE __m128i polvis__k_encode(kvd v)
 {
     const kvd lin = k_le(v, k_set1(0.0031308));
     const __m128i lc = _mm256_cvttpd_epi32(k_add(k_mul(k_set1(255.0), k_mul(k_set1(12.92), v)),
@@ -67,14 +67,13 @@ static POLVIS__INLINE void polvis__k_encode(kvd v, int32_t *out)
                                           _mm256_set1_epi64x(POLVIS__ENC_KEY0)));
     const __m256i pick = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
     int64_t kk[4];
+    int32_t out[4];
     __m256i i, more;
     __m128i code;
     kvd up, ok;
     int slow, l;
-    if (_mm256_movemask_pd(lin) == 15) { /* all four on the linear segment (zeros, often) */
-        _mm_storeu_si128((__m128i *)(void *)out, lc);
-        return;
-    }
+    if (_mm256_movemask_pd(lin) == 15) /* all four on the linear segment (zeros, often) */
+        return lc;
     _mm256_storeu_si256((__m256i *)(void *)kk, key);
     i = _mm256_setr_epi64x(polvis__enc_start[kk[0]], polvis__enc_start[kk[1]],
                            polvis__enc_start[kk[2]], polvis__enc_start[kk[3]]);
@@ -91,15 +90,29 @@ static POLVIS__INLINE void polvis__k_encode(kvd v, int32_t *out)
                                           k_castpd_i(lin), pick)), lc),
                         _mm_andnot_si128(_mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
                                              k_castpd_i(lin), pick)), code));
-    _mm_storeu_si128((__m128i *)(void *)out, code);
     slow = ~_mm256_movemask_pd(_mm256_or_pd(lin, ok)) & 15;
-    if (slow != 0) {
+    if (slow == 0)
+        return code;
+    {
         double t[4];
+        _mm_storeu_si128((__m128i *)(void *)out, code);
         k_storeu(t, v);
         for (l = 0; l < 4; l++)
             if (slow & (1 << l))
                 out[l] = polvis_encode_srgb8(t[l]);
+        return _mm_loadu_si128((const __m128i *)(const void *)out);
     }
+}
+
+/* The RGB bytes of 4 pixels from their codes (each 0..255): r0 g0 b0 r1 ... b3 into out[0..11]. */
+static POLVIS__INLINE void polvis__k_rgb4(__m128i r, __m128i g, __m128i b, uint8_t *out)
+{
+    const __m128i order = _mm_setr_epi8(0, 4, 8, 1, 5, 9, 2, 6, 10, 3, 7, 11, 12, 13, 14, 15);
+    const __m128i bytes = _mm_shuffle_epi8(_mm_packus_epi16(_mm_packus_epi32(r, g), _mm_packus_epi32(b, b)),
+                                           order); /* r0..r3 g0..g3 b0..b3 b0..b3, then in pixel order */
+    const uint32_t tail = (uint32_t)_mm_cvtsi128_si32(_mm_srli_si128(bytes, 8));
+    _mm_storel_epi64((__m128i *)(void *)out, bytes);
+    memcpy(out + 8, &tail, sizeof tail);
 }
 #endif
 
@@ -262,21 +275,22 @@ void POLVIS__K(polvis__linear_block)(const polvis_render_params *params, const p
     }
 }
 
-/* The codes (spec R13) of n <= POLVIS__BLOCK values of each of 3 channels, already clamped to [0, 1],
- * into rgb[3p + c]. */
+/* The codes (spec R13) of n <= POLVIS__BLOCK values of each of 3 channels, already clamped to [0, 1]
+ * and in whole vectors (the lanes after n are encoded, not stored), into rgb[3p + c]. */
 static POLVIS__INLINE void polvis__k_encode3(double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb)
 {
 #if KW == 4
-    int32_t codes[3][POLVIS__BLOCK];
+    uint8_t last[12];
     size_t p;
-    int i;
-    for (p = 0; p < n; p += KW)
-        for (i = 0; i < 3; i++)
-            polvis__k_encode(k_loadu(v[i] + p), codes[i] + p);
-    for (p = 0; p < n; p++) {
-        rgb[3 * p] = (uint8_t)codes[0][p];
-        rgb[3 * p + 1] = (uint8_t)codes[1][p];
-        rgb[3 * p + 2] = (uint8_t)codes[2][p];
+    for (p = 0; p < n; p += KW) {
+        const __m128i r = polvis__k_encode(k_loadu(v[0] + p)), g = polvis__k_encode(k_loadu(v[1] + p));
+        const __m128i b = polvis__k_encode(k_loadu(v[2] + p));
+        if (n - p >= KW) {
+            polvis__k_rgb4(r, g, b, rgb + 3 * p);
+        } else {
+            polvis__k_rgb4(r, g, b, last);
+            memcpy(rgb + 3 * p, last, 3 * (n - p));
+        }
     }
 #else
     polvis__encode_rgb(v, n, rgb);
