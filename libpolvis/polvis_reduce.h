@@ -6,7 +6,9 @@
  * the per-pixel loops over a block are element-wise (no sum runs across pixels), so the compiler's
  * vectorisation evaluates each pixel's operations as written, in IEEE binary64 without contraction
  * (-ffp-contract=off, no -ffast-math): the AVX2 form equals the reference bit for bit, and
- * tests/unit/test_simd_reduce.c checks it. The sanity causes use polvis_sanity.h's SSE2 form.
+ * tests/unit/test_simd_reduce.c checks it. The sanity causes use polvis_sanity.h's SSE2 form. A block
+ * goes out as the AoS records of polvis_reduce or, for polvis_render's vector forms, as the arrays of a
+ * polvis__soa (polvis_simd.h) that the shading kernels read: the same values.
  *
  * SPDX-License-Identifier: MIT
  */

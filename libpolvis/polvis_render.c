@@ -6,7 +6,8 @@
  * extents and sample types, checked here). The pixels are reduced by polvis_weights.c (4.5, 9.1,
  * with the sanity causes of 10 from polvis_sanity.h) and shaded by polvis_pixel.c (8, 9.4, 10.3,
  * 11.1): this file checks the arguments and walks the image in blocks of POLVIS__BLOCK pixels on
- * the stack; nothing is allocated.
+ * the stack; nothing is allocated. polvis_render in a vector form, without counts and outside SANITY,
+ * reduces a block straight into the arrays the shading kernels read (no records in between).
  *
  * SPDX-License-Identifier: MIT
  */
