@@ -2,8 +2,10 @@
  * bit for bit. Without counts and outside SANITY, a vector form reduces each block straight into the
  * arrays its shading reads (polvis__reduce_block_soa, polvis_reduce.h) and skips the causes; these bytes
  * must be those of the scalar form's polvis_render and of the two-call route polvis_reduce +
- * polvis_shade (scalar), for every vector mode (DOP, TOP, PLANE with both palettes, CHIRALITY), every
- * overlay, exposures and a noise floor.
+ * polvis_shade (scalar), for every mode with a vector form (all but SANITY: DOP, TOP, PLANE,
+ * CHIRALITY, the component plots S1..S3 normalised and raw, AOLP and AOLP_DOLP with both wheels, whose
+ * colours are computed once per block and must not outlive it), every overlay, both palettes,
+ * exposures and a noise floor.
  *
  * Inputs (unit_random.h): the camera's shape (planar float S0, S1, S2 in bands of a few rows, as
  * polvis_camera_band writes them, NaN pixels where a mask is set), a mono layout with S3 read
@@ -11,7 +13,7 @@
  * random values mixed with NaN, infinities, +-0, negative and zero S0, subnormals; widths 1 .. 131 that
  * leave partial blocks and partial vectors. The expected values are the scalar form's outputs.
  *
- * Size: about 0.4 million rendered pixels per form, a tenth of a second. POLVIS_SIMD_SCALE=N multiplies the
+ * Size: about 0.7 million rendered pixels per form, a quarter of a second. POLVIS_SIMD_SCALE=N multiplies the
  * rows by N.
  */
 #include "unit_random.h"
@@ -80,9 +82,10 @@ static void compare_render(const char *what, const polvis_layout *lay, const pol
                       POLVIS_OK);
         for (i = 0; i < stride * rows; i++)
             if (got[i] != want[i])
-                fail_msg("%s, %s, mode %u overlay %u palette %u floor %g: pixel (%zu, %zu) byte %zu is %u, "
-                         "scalar %u", what, polvis__isa_name(isa), rp->mode, rp->overlay, rp->palette,
-                         rp->min_s0, i % stride / 3, i / stride, i % 3, got[i], want[i]);
+                fail_msg("%s, %s, mode %u overlay %u palette %u wheel %u flags %u floor %g: pixel (%zu, %zu) "
+                         "byte %zu is %u, scalar %u", what, polvis__isa_name(isa), rp->mode, rp->overlay,
+                         rp->palette, rp->wheel, rp->flags, rp->min_s0, i % stride / 3, i / stride, i % 3,
+                         got[i], want[i]);
     }
     assert_int_equal(polvis__isa_force(-1), 0);
     free(red);
@@ -91,20 +94,29 @@ static void compare_render(const char *what, const polvis_layout *lay, const pol
     free(got);
 }
 
-/* Every vector mode and overlay, both palettes, exposures and a noise floor. */
+/* Every mode with a vector form (all but SANITY) and every overlay, exposures, a noise floor, the cb
+ * palette (PLANE, S1, S2), the hsv wheel (AOLP, AOLP_DOLP) and raw component plots (S1..S3). */
 static void compare_modes(const char *what, const polvis_layout *lay, const polvis_plane *planes, size_t count,
                           uint32_t width, uint32_t rows)
 {
     static const double exposures[] = { 1.0, 0.18, 5.0 };
     uint32_t mode, overlay, var;
-    for (var = 0; var < 5; var++)
-        for (mode = POLVIS_MODE_DOP; mode <= POLVIS_MODE_CHIRALITY; mode++)
+    for (var = 0; var < 6; var++)
+        for (mode = POLVIS_MODE_DOP; mode <= POLVIS_MODE_AOLP_DOLP; mode++)
             for (overlay = POLVIS_OVERLAY_NONE; overlay <= POLVIS_OVERLAY_LUMINANCE; overlay++) {
+                const int comp = mode >= POLVIS_MODE_S1 && mode <= POLVIS_MODE_S3;
+                const int wheel = mode >= POLVIS_MODE_AOLP;
                 polvis_render_params rp = unit_render_params(mode, overlay, exposures[var % 3u]);
+                if (mode == POLVIS_MODE_SANITY)
+                    continue; /* scalar in every form */
+                if (var == 3 && !(mode == POLVIS_MODE_PLANE || mode == POLVIS_MODE_S1 || mode == POLVIS_MODE_S2))
+                    continue;
+                if (var == 5 && !comp && !wheel)
+                    continue;
                 rp.palette = var == 3 ? POLVIS_PALETTE_CB : POLVIS_PALETTE_STANDARD;
                 rp.min_s0 = var == 4 ? 0.25 : 0.0;
-                if (rp.palette == POLVIS_PALETTE_CB && mode != POLVIS_MODE_PLANE)
-                    continue; /* the palette of the plane plot only */
+                rp.wheel = var == 5 && wheel ? POLVIS_WHEEL_HSV : POLVIS_WHEEL_CYCLIC;
+                rp.flags = var == 5 && comp ? POLVIS_RENDER_RAW : 0u;
                 compare_render(what, lay, planes, count, width, rows, &rp);
             }
 }
