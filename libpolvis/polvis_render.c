@@ -188,8 +188,7 @@ void polvis__reduce_block_isa(int isa, const polvis__red *red, const polvis_plan
 
 void polvis__encode_block_isa(int isa, double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb)
 {
-    size_t p;
-    int c;
+    size_t p, c;
 #if POLVIS__HAVE_X86 && defined(__SSE2__)
     if (isa == POLVIS__ISA_AVX2) {
         polvis__encode_block_avx2(k, v, n, rgb);
