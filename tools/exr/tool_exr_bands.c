@@ -99,6 +99,13 @@ typedef struct exr_reader {
     unsigned char *needed;
     size_t *offset;   /* byte offset of each needed channel's buffer in a slot */
     int *bytes;       /* bytes per sample */
+    /* direct: a compressed chunk is decompressed straight into the slot (OpenEXRCore's unpacked layout:
+     * per line, every channel in file order), the planes point into it and nothing is copied; the
+     * pipelines then hold no unpacked buffer. px_bytes: the bytes of a pixel over all channels, px_off[c]:
+     * channel c's bytes before it in that pixel (times the width: its offset in a line). */
+    int direct;
+    size_t px_bytes;
+    size_t *px_off;
     exr_pipes *pipes;
 } exr_reader;
 
@@ -207,10 +214,28 @@ static int decode_raw_chunk(const exr_reader *r, const exr_chunk_info_t *ci, int
     return 0;
 }
 
-/* Runs pipeline d (made: *made; else made here) on one chunk into the band buffer. */
+/* Runs a pipeline whose decompressor writes into `buf` (direct: the band's slot) instead of its own
+ * unpacked buffer, which is set aside for the run and given back after it (OpenEXRCore keeps a buffer
+ * whose recorded size is large enough; it never frees this one). */
+static exr_result_t run_into(exr_const_context_t ctx, int part, exr_decode_pipeline_t *d, void *buf, size_t size)
+{
+    void *own = d->unpacked_buffer;
+    size_t own_size = d->unpacked_alloc_size;
+    exr_result_t rv;
+    d->unpacked_buffer = buf;
+    d->unpacked_alloc_size = size;
+    d->unpack_and_convert_fn = NULL; /* the planes point into buf */
+    rv = exr_decoding_run(ctx, part, d);
+    d->unpacked_buffer = own;
+    d->unpacked_alloc_size = own_size;
+    return rv;
+}
+
+/* Runs pipeline d (made: *made; else made here) on one chunk into the band buffer (direct: straight
+ * into it in the unpacked layout). */
 static int decode_pipe(const exr_reader *r, const exr_chunk_info_t *ci, exr_decode_pipeline_t *d, int *made,
-                       unsigned char *buf, uint32_t row, uint32_t x_off, char *err, size_t err_size,
-                       const char *where)
+                       unsigned char *buf, uint32_t row, uint32_t x_off, int direct, char *err,
+                       size_t err_size, const char *where)
 {
     exr_result_t rv;
     int c;
@@ -243,7 +268,10 @@ static int decode_pipe(const exr_reader *r, const exr_chunk_info_t *ci, exr_deco
     rv = exr_decoding_choose_default_routines(r->ctx, r->part, d);
     if (rv != EXR_ERR_SUCCESS)
         goto fail;
-    rv = exr_decoding_run(r->ctx, r->part, d);
+    if (direct)
+        rv = run_into(r->ctx, r->part, d, buf, (size_t)ci->unpacked_size);
+    else
+        rv = exr_decoding_run(r->ctx, r->part, d);
     if (rv == EXR_ERR_OUT_OF_MEMORY) {
         /* the buffers of a sane chunk are small and allocated by now: a decompressor that runs out of
          * memory was handed corrupt data (e.g. a PIZ Huffman table claiming a huge size) */
@@ -269,7 +297,7 @@ fail:
 /* Decodes one chunk into the band buffer: its first row (file line y0) is row `row` of the band, its
  * first column is column `x_off` of the data window; with a pipeline of the reader's. */
 static int decode_one(const exr_reader *r, const exr_chunk_info_t *ci, int32_t y0, unsigned char *buf,
-                      uint32_t row, uint32_t x_off, char *err, size_t err_size, const char *where)
+                      uint32_t row, uint32_t x_off, int direct, char *err, size_t err_size, const char *where)
 {
     exr_pipe *pp;
     int st;
@@ -291,11 +319,27 @@ static int decode_one(const exr_reader *r, const exr_chunk_info_t *ci, int32_t y
         tool_set_err(err, err_size, "out of memory");
         return TOOL_EXIT_INTERNAL;
     }
-    st = decode_pipe(r, ci, &pp->d, &pp->made, buf, row, x_off, err, err_size, where);
+    st = decode_pipe(r, ci, &pp->d, &pp->made, buf, row, x_off, direct, err, err_size, where);
     if (st)
         pipe_reset(r->ctx, pp);
     pipe_give(r->pipes, pp);
     return st;
+}
+
+/* The planes of a band in buf: planar (each needed channel's rows one after the other, at offset[c]) or,
+ * direct, OpenEXRCore's unpacked lines (a line holds every channel in file order). */
+static void set_planes(const exr_reader *r, unsigned char *buf, polvis_plane *planes, int direct)
+{
+    size_t c;
+    for (c = 0; c < r->channel_count; c++) {
+        if (!r->needed[c])
+            continue;
+        planes[c].data = buf + (direct ? r->px_off[c] * r->width : r->offset[c]);
+        planes[c].x_stride = r->bytes[c];
+        planes[c].y_stride = (ptrdiff_t)r->width * (direct ? (ptrdiff_t)r->px_bytes : r->bytes[c]);
+        planes[c].type = sample_type(r->info->channels[c].pixel_type);
+        planes[c].reserved = 0;
+    }
 }
 
 static int exr_decode_band(void *ctxp, uint32_t band, void *bufp, polvis_plane *planes, char *err,
@@ -310,17 +354,8 @@ static int exr_decode_band(void *ctxp, uint32_t band, void *bufp, polvis_plane *
     exr_result_t rv;
     char where[96];
     size_t c;
-    int st;
+    int st, direct;
 
-    for (c = 0; c < r->channel_count; c++) {
-        if (!r->needed[c])
-            continue;
-        planes[c].data = buf + r->offset[c];
-        planes[c].x_stride = r->bytes[c];
-        planes[c].y_stride = (ptrdiff_t)r->width * r->bytes[c];
-        planes[c].type = sample_type(r->info->channels[c].pixel_type);
-        planes[c].reserved = 0;
-    }
     if (!r->tiled) {
         snprintf(where, sizeof where, "the chunk at y=%d", (int)file_y);
         rv = exr_read_scanline_chunk_info(r->ctx, r->part, file_y, &ci);
@@ -332,8 +367,14 @@ static int exr_decode_band(void *ctxp, uint32_t band, void *bufp, polvis_plane *
             tool_set_err(err, err_size, "cannot read %s: inconsistent chunk geometry", where);
             return TOOL_EXIT_INPUT;
         }
-        return decode_one(r, &ci, file_y, buf, 0, 0, err, err_size, where);
+        /* a chunk stored raw (packed as large as unpacked) is read planar, as OpenEXRCore then decodes
+         * it from its packed buffer */
+        direct = r->direct && ci.packed_size != ci.unpacked_size &&
+                 ci.unpacked_size == (uint64_t)rows * r->width * r->px_bytes;
+        set_planes(r, buf, planes, direct);
+        return decode_one(r, &ci, file_y, buf, 0, 0, direct, err, err_size, where);
     }
+    set_planes(r, buf, planes, 0);
     for (c = 0; c < r->tiles_x; c++) {
         int tx = (int)c, ty = (int)band;
         snprintf(where, sizeof where, "the tile (%d, %d) at y=%d", tx, ty, (int)file_y);
@@ -351,12 +392,35 @@ static int exr_decode_band(void *ctxp, uint32_t band, void *bufp, polvis_plane *
                 tool_set_err(err, err_size, "cannot read %s: inconsistent tile geometry", where);
                 return TOOL_EXIT_INPUT;
             }
-            st = decode_one(r, &ci, file_y, buf, 0, xs, err, err_size, where);
+            st = decode_one(r, &ci, file_y, buf, 0, xs, 0, err, err_size, where);
         }
         if (st)
             return st;
     }
     return 0;
+}
+
+/* Whether r's compressed chunks can be decompressed straight into the slots (exr_reader: direct): scan
+ * lines (a band of tiles is not one unpacked buffer), every channel sampled 1 1 (a line then holds every
+ * channel), a decompressor that writes the unpacked buffer (not B44, whose raw chunks are unpacked here)
+ * and a little-endian machine (the unpacked samples are the file's). Sets px_off and px_bytes. */
+static int can_direct(exr_reader *r, const tool_exr_part_info *p)
+{
+    const uint16_t one = 1;
+    unsigned char lsb;
+    size_t c;
+    memcpy(&lsb, &one, 1);
+    if (r->tiled || !lsb || p->compression == EXR_COMPRESSION_NONE || p->compression == EXR_COMPRESSION_B44 ||
+        p->compression == EXR_COMPRESSION_B44A)
+        return 0;
+    r->px_bytes = 0;
+    for (c = 0; c < p->channel_count; c++) {
+        if (p->channels[c].x_sampling != 1 || p->channels[c].y_sampling != 1)
+            return 0;
+        r->px_off[c] = r->px_bytes;
+        r->px_bytes += (size_t)r->bytes[c];
+    }
+    return 1;
 }
 
 int tool_exr_producer(const tool_exr_file *f, int part, const unsigned char *needed, tool_producer *out,
@@ -380,8 +444,9 @@ int tool_exr_producer(const tool_exr_file *f, int part, const unsigned char *nee
     r->needed = calloc(p->channel_count + 1, 1);
     r->offset = calloc(p->channel_count + 1, sizeof *r->offset);
     r->bytes = calloc(p->channel_count + 1, sizeof *r->bytes);
+    r->px_off = calloc(p->channel_count + 1, sizeof *r->px_off);
     r->pipes = calloc(1, sizeof *r->pipes);
-    if (!r->needed || !r->offset || !r->bytes || !r->pipes)
+    if (!r->needed || !r->offset || !r->bytes || !r->px_off || !r->pipes)
         goto oom;
 #ifndef __wasi__
     if (pthread_mutex_init(&r->pipes->mu, NULL) != 0) {
@@ -413,6 +478,9 @@ int tool_exr_producer(const tool_exr_file *f, int part, const unsigned char *nee
         r->offset[c] = off;
         off += ((size_t)r->width * r->band_rows * (size_t)r->bytes[c] + 15u) & ~(size_t)15u;
     }
+    r->direct = can_direct(r, p);
+    if (r->direct && (size_t)r->width * r->band_rows * r->px_bytes > off)
+        off = (size_t)r->width * r->band_rows * r->px_bytes;
     /* Read one chunk's info here, on one thread: it makes OpenEXRCore load the chunk offset table
      * before the worker threads start. Its failure is reported by the decode of that band. */
     if (r->tiled)
@@ -433,6 +501,7 @@ oom:
         free(r->needed);
         free(r->offset);
         free(r->bytes);
+        free(r->px_off);
         if (r->pipes)
             pipes_free(r->ctx, r->pipes);
         free(r);
@@ -450,6 +519,7 @@ void tool_exr_producer_free(tool_producer *p)
     free(r->needed);
     free(r->offset);
     free(r->bytes);
+    free(r->px_off);
     pipes_free(r->ctx, r->pipes);
     free(r);
     p->ctx = NULL;
