@@ -147,11 +147,11 @@ int cli_set_write_keys(cli_output_set *set, const tool_look *look, const char *d
     return 0;
 }
 
-int cli_set_write_sheet(cli_output_set *set, const cli_opts *o, const tool_render_plot *plots, double k,
+int cli_set_write_sheet(cli_output_set *set, const cli_opts *o, tool_render_plot *plots, double k,
                         const polvis_layout *layout, const char *dir, const char *stem)
 {
     enum { SHEET_TILES = CLI_ALL_PLOT_COUNT };
-    const tool_rgb8 *tiles[SHEET_TILES];
+    tool_tile *tiles[SHEET_TILES];
     const char *captions[SHEET_TILES];
     char capbuf[SHEET_TILES][48], title[320], kbuf[40], software[64], looks[96];
     tool_r13_text text;
@@ -165,8 +165,8 @@ int cli_set_write_sheet(cli_output_set *set, const cli_opts *o, const tool_rende
      * intensity and the H and V polariser images, and the rows of s1, s2, s3; then (spec 1.2) the rows of
      * aolp, aolp-dolp and one of the intensity maps */
     for (i = 0; i < SHEET_TILES; i++) {
-        const tool_render_plot *pl = &plots[i];
-        tiles[i] = pl->pic.tile.pixels ? &pl->pic.tile : NULL;
+        tool_render_plot *pl = &plots[i];
+        tiles[i] = pl->pic.tile.row ? &pl->pic.tile : NULL;
         if (pl->caption)
             snprintf(capbuf[i], sizeof capbuf[i], "%s", pl->caption);
         else
@@ -183,7 +183,7 @@ int cli_set_write_sheet(cli_output_set *set, const cli_opts *o, const tool_rende
     snprintf(title, sizeof title, "%s - polvis spec %s - exposure %s (%s) - %s%s", stem,
              polvis_spec_version_string(), kbuf, o->exposure_auto ? "auto" : "explicit",
              polvis_layout_reduction_text(layout), looks);
-    if (tool_sheet_begin(&sheet, tiles, captions, TOOL_COMPOSITION_COUNT, SHEET_TILES / TOOL_COMPOSITION_COUNT,
+    if (tool_sheet_begin_tiles(&sheet, tiles, captions, TOOL_COMPOSITION_COUNT, SHEET_TILES / TOOL_COMPOSITION_COUNT,
                          title) != 0) {
         tool_error(dir, "out of memory (contact sheet)");
         return TOOL_EXIT_INTERNAL;

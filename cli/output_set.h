@@ -34,7 +34,7 @@ int cli_set_write_keys(cli_output_set *set, const tool_look *look, const char *d
 /* The contact sheet (when opened) of the CLI_ALL_PLOT_COUNT plots (their tiles), titled with the stem,
  * exposure k (auto or explicit), the reduction of layout and the looks given, written row by row;
  * finished, not yet renamed. */
-int cli_set_write_sheet(cli_output_set *set, const cli_opts *o, const tool_render_plot *plots, double k,
+int cli_set_write_sheet(cli_output_set *set, const cli_opts *o, tool_render_plot *plots, double k,
                         const polvis_layout *layout, const char *dir, const char *stem);
 /* All written: renames the plots (those with a file), then the keys and the sheet opened, into place.
  * Should a rename fail, those this run already renamed are removed again (a file they replaced is not

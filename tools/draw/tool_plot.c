@@ -53,29 +53,29 @@ static void plot_tile_add_row(tool_plot *pl, const uint8_t *row, uint32_t w, uin
 
 static int plot_tile_group(tool_plot *pl, const uint8_t *last_row, uint32_t w, char *err, size_t err_size)
 {
+    uint8_t o[3 * TOOL_SHEET_TILE_MAX];
     uint32_t X, ow = pl->acc_w;
     if (pl->group_rows < pl->factor)
         plot_tile_add_row(pl, last_row, w, pl->factor - pl->group_rows);
-    if (!pl->tile.pixels) {
-        static const uint8_t black[3] = {0, 0, 0};
+    if (!pl->tile.row) {
         uint32_t th = (uint32_t)(((uint64_t)pl->plot_h + pl->factor - 1) / pl->factor);
-        if (tool_rgb8_alloc(&pl->tile, ow, th, black) != 0) {
+        if (ow > TOOL_SHEET_TILE_MAX || tool_tile_begin(&pl->tile, ow, th) != 0) {
             snprintf(err, err_size, "out of memory (contact sheet)");
             return TOOL_EXIT_INTERNAL;
         }
     }
-    if (pl->tile_rows < pl->tile.height) {
-        uint8_t *o = pl->tile.pixels + (size_t)pl->tile_rows * pl->tile.width * 3;
-        for (X = 0; X < ow; X++) {
-            uint32_t x1 = (X + 1) * pl->factor < w ? (X + 1) * pl->factor : w;
-            uint64_t cnt = (uint64_t)(x1 - X * pl->factor) * pl->factor;
-            int c;
-            for (c = 0; c < 3; c++)
-                o[3 * (size_t)X + c] = (uint8_t)((pl->acc[3 * (size_t)X + c] + cnt / 2) / cnt);
-        }
+    for (X = 0; X < ow; X++) {
+        uint32_t x1 = (X + 1) * pl->factor < w ? (X + 1) * pl->factor : w;
+        uint64_t cnt = (uint64_t)(x1 - X * pl->factor) * pl->factor;
+        int c;
+        for (c = 0; c < 3; c++)
+            o[3 * (size_t)X + c] = (uint8_t)((pl->acc[3 * (size_t)X + c] + cnt / 2) / cnt);
+    }
+    if (tool_tile_add_row(&pl->tile, o) != 0) {
+        snprintf(err, err_size, "out of memory (contact sheet)");
+        return TOOL_EXIT_INTERNAL;
     }
     memset(pl->acc, 0, (size_t)ow * 3 * sizeof *pl->acc);
-    pl->tile_rows++;
     pl->group_rows = 0;
     return 0;
 }
@@ -138,7 +138,7 @@ void tool_plot_free(tool_plot *pl)
     pl->opened = 0;
     tool_rgb8_free(&pl->legend);
     tool_rgb8_free(&pl->label);
-    tool_rgb8_free(&pl->tile);
+    tool_tile_free(&pl->tile);
     free(pl->rowbuf);
     free(pl->acc);
     free(pl->path);

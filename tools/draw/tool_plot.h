@@ -13,6 +13,7 @@
 #include "tool_png.h"
 #include "tool_raster.h"
 #include "tool_stream.h"
+#include "tool_tile.h"
 
 #define TOOL_SHEET_TILE_MAX 512u /* the longest side of a contact sheet tile */
 
@@ -40,8 +41,7 @@ typedef struct tool_plot {
     uint64_t *acc;           /* per-column sums of the tile row being built (3 * acc_w) */
     uint32_t acc_w;          /* the tile's width: ceil(w / factor) <= TOOL_SHEET_TILE_MAX */
     uint32_t group_rows;     /* plot rows summed into acc so far (< factor) */
-    tool_rgb8 tile;
-    uint32_t tile_rows;
+    tool_tile tile;          /* held deflated (tool_tile.h) */
 } tool_plot;
 
 /* Builds legend (legend != 0, not for a filter image) and label (label != 0) around a plot of the

@@ -1,6 +1,7 @@
 /* tool_sheet.c - the contact sheet of the tools (see tool_sheet.h), made row by row: the title and the
  * captions are drawn once into strips, and each row of the sheet is put together from them and from the
- * tiles' rows, so the whole sheet is never in memory, also when it is written as a PNG. */
+ * tiles' rows (images, or tiles held deflated read in order), so the whole sheet is never in memory, also
+ * when it is written as a PNG. */
 #include "tool_sheet.h"
 
 #include "tool_font.h"
@@ -17,25 +18,28 @@
  * 14 + 4). Sides above 32768 are refused (-1). */
 enum { SHEET_GUTTER = 4 };
 
-int tool_sheet_begin(tool_sheet *s, const tool_rgb8 *const *tiles, const char *const *captions, uint32_t cols,
-                     uint32_t rows, const char *title)
+/* The tiles are images (tiles) or held deflated (packed). */
+static int sheet_begin(tool_sheet *s, const tool_rgb8 *const *tiles, tool_tile *const *packed, const char *const *captions,
+                       uint32_t cols, uint32_t rows, const char *title)
 {
     uint64_t cw = 0, ch = 0, w, h, n, i;
     uint64_t lh = TOOL_LABEL_HEIGHT;
     if (!s)
         return -1;
     memset(s, 0, sizeof *s);
-    if (!tiles || cols == 0 || rows == 0 || cols > TOOL_RGB8_MAX_SIDE || rows > TOOL_RGB8_MAX_SIDE)
+    if ((!tiles && !packed) || cols == 0 || rows == 0 || cols > TOOL_RGB8_MAX_SIDE || rows > TOOL_RGB8_MAX_SIDE)
         return -1;
     n = (uint64_t)cols * rows;
     for (i = 0; i < n; i++) {
-        const tool_rgb8 *t = tiles[i];
-        if (!t || !t->pixels)
-            continue;
-        if (t->width > cw)
-            cw = t->width;
-        if (t->height > ch)
-            ch = t->height;
+        uint32_t tw = 0, th = 0;
+        if (tiles && tiles[i] && tiles[i]->pixels)
+            tw = tiles[i]->width, th = tiles[i]->height;
+        else if (packed && packed[i] && packed[i]->row)
+            tw = packed[i]->width, th = packed[i]->height;
+        if (tw > cw)
+            cw = tw;
+        if (th > ch)
+            ch = th;
     }
     /* title strip, gutter, then per row: the tile cell, its caption strip, a gutter */
     w = SHEET_GUTTER + (uint64_t)cols * (cw + SHEET_GUTTER);
@@ -51,6 +55,7 @@ int tool_sheet_begin(tool_sheet *s, const tool_rgb8 *const *tiles, const char *c
     s->cell_w = (uint32_t)cw;
     s->cell_h = (uint32_t)ch;
     s->tiles = tiles;
+    s->packed = packed;
     s->captions = calloc((size_t)n, sizeof *s->captions);
     if (!s->captions || tool_rgb8_alloc(&s->title, (uint32_t)w, (uint32_t)lh, tool_black) != 0)
         goto oom;
@@ -70,6 +75,31 @@ oom:
     return -1;
 }
 
+int tool_sheet_begin(tool_sheet *s, const tool_rgb8 *const *tiles, const char *const *captions, uint32_t cols,
+                     uint32_t rows, const char *title)
+{
+    return sheet_begin(s, tiles, NULL, captions, cols, rows, title);
+}
+
+int tool_sheet_begin_tiles(tool_sheet *s, tool_tile *const *tiles, const char *const *captions, uint32_t cols,
+                           uint32_t rows, const char *title)
+{
+    return sheet_begin(s, NULL, tiles, captions, cols, rows, title);
+}
+
+/* Row `in` of tile i (NULL: none, or a packed tile that failed, which tool_sheet_png reports), its width. */
+static const uint8_t *tile_row(const tool_sheet *s, size_t i, uint32_t in, uint32_t *w)
+{
+    if (s->packed) {
+        tool_tile *t = s->packed[i];
+        *w = t ? t->width : 0;
+        return t && t->row && in < t->height ? tool_tile_row(t, in) : NULL;
+    }
+    *w = s->tiles[i] ? s->tiles[i]->width : 0;
+    return s->tiles[i] && s->tiles[i]->pixels && in < s->tiles[i]->height
+               ? s->tiles[i]->pixels + (size_t)in * s->tiles[i]->width * 3 : NULL;
+}
+
 void tool_sheet_row(const tool_sheet *s, uint32_t y, uint8_t *rgb)
 {
     uint32_t lh = TOOL_LABEL_HEIGHT, band = s->cell_h + lh + SHEET_GUTTER, r, in, c;
@@ -87,13 +117,13 @@ void tool_sheet_row(const tool_sheet *s, uint32_t y, uint8_t *rgb)
     for (c = 0; c < s->cols; c++) {
         size_t i = (size_t)r * s->cols + c;
         uint8_t *cell = rgb + ((size_t)SHEET_GUTTER + (size_t)c * (s->cell_w + SHEET_GUTTER)) * 3;
-        const tool_rgb8 *t = s->tiles[i];
+        const uint8_t *t;
+        uint32_t tw;
         if (in >= s->cell_h) { /* the caption strip */
             if (s->captions[i].pixels)
                 memcpy(cell, s->captions[i].pixels + (size_t)(in - s->cell_h) * s->cell_w * 3, (size_t)s->cell_w * 3);
-        } else if (t && t->pixels && in < t->height) { /* centred horizontally, top-aligned */
-            memcpy(cell + (size_t)((s->cell_w - t->width) / 2) * 3, t->pixels + (size_t)in * t->width * 3,
-                   (size_t)t->width * 3);
+        } else if ((t = tile_row(s, i, in, &tw)) != NULL) { /* centred horizontally, top-aligned */
+            memcpy(cell + (size_t)((s->cell_w - tw) / 2) * 3, t, (size_t)tw * 3);
         }
     }
 }
@@ -144,6 +174,9 @@ int tool_sheet_png(const tool_sheet *s, FILE *fp, const tool_png_text *text, siz
         tool_sheet_row(s, y, row);
         st = tool_png_rows(png, row, 0, 1, err, err_size);
     }
+    for (y = 0; !st && s->packed && y < s->cols * s->rows; y++)
+        if (s->packed[y] && s->packed[y]->failed)
+            snprintf(err, err_size, "out of memory (contact sheet)"), st = TOOL_EXIT_INTERNAL;
     if (!st)
         st = tool_png_end(png, err, err_size);
     tool_png_destroy(png);

@@ -8,12 +8,14 @@
 
 #include "tool_png.h"
 #include "tool_raster.h"
+#include "tool_tile.h"
 
 typedef struct tool_sheet {
     uint32_t width, height;           /* the sheet's size */
     /* private: the grid, the borrowed tiles, the title and caption strips drawn once */
     uint32_t cols, rows, cell_w, cell_h;
     const tool_rgb8 *const *tiles;
+    tool_tile *const *packed;
     tool_rgb8 title;
     tool_rgb8 *captions;
 } tool_sheet;
@@ -23,6 +25,11 @@ typedef struct tool_sheet {
  * borrowed until tool_sheet_end. Returns 0 or -1 (out of memory, no tiles, a side over 32768). */
 int tool_sheet_begin(tool_sheet *s, const tool_rgb8 *const *tiles, const char *const *captions, uint32_t cols,
                      uint32_t rows, const char *title);
+/* The same with tiles held deflated (tool_tile.h), read as the rows are made: then the rows must be made
+ * in order, once each (as tool_sheet_png does); a tile that fails reads as black (tool_sheet_png reports
+ * it). */
+int tool_sheet_begin_tiles(tool_sheet *s, tool_tile *const *tiles, const char *const *captions, uint32_t cols,
+                           uint32_t rows, const char *title);
 /* Row y (< s->height) of the sheet into rgb (3 * s->width bytes). */
 void tool_sheet_row(const tool_sheet *s, uint32_t y, uint8_t *rgb);
 void tool_sheet_end(tool_sheet *s); /* frees the strips; NULL or ended: no-op */
