@@ -297,6 +297,11 @@ static void render_ops(tool_render *R, tool_stream_ops *ops, size_t sink_count)
     ops->slot_free = slot_free;
     ops->work = render_work;
     ops->sink = render_sink;
+    /* pass 2: the planes are read in the work step only (filter images, reduce); when the sinks shade
+     * (many plots) one band is decoded at a time, the other threads shading and deflating: a decoding
+     * thread holds OpenEXRCore's chunk buffers (tens of MiB for a wide file of many channels) */
+    ops->planes_in_work = R->pass == 2;
+    ops->decoders = R->pass == 2 && R->shade_in_sinks ? 1u : 0u;
 }
 
 int tool_render_exposure(tool_render *R, unsigned threads, char *err, size_t err_size)

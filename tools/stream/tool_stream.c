@@ -40,6 +40,9 @@ typedef struct stream_engine {
     uint32_t *sink_next;
     unsigned char *sink_busy;
     uint32_t min_next;
+    unsigned decoding, decoders; /* bands being decoded and worked on; the most at once */
+    void **pool;                 /* planes_in_work: the free decode buffers (pool_free of them) */
+    unsigned pool_free, pool_size;
     int abort;
     int status;
     char err[512];
@@ -138,12 +141,16 @@ static void *engine_worker(void *arg)
             continue;
         }
         /* 2. decode the next band if the window allows */
-        if (e->next_claim < e->total && e->next_claim - e->min_next < e->window) {
+        if (e->next_claim < e->total && e->next_claim - e->min_next < e->window && e->decoding < e->decoders &&
+            (!e->pool || e->pool_free > 0)) {
             uint32_t b = e->next_claim++;
             stream_slot *sl = &e->slots[b % e->window];
             int rc;
             sl->band = b;
             sl->state = SLOT_DECODING;
+            e->decoding++;
+            if (e->pool)
+                sl->buf = e->pool[--e->pool_free];
             pthread_mutex_unlock(&e->mu);
             err[0] = '\0';
             sl->info.index = b;
@@ -155,6 +162,12 @@ static void *engine_worker(void *arg)
             if (!rc && ops->work)
                 rc = ops->work(ops->user, sl->user_slot, &sl->info, err, sizeof err);
             pthread_mutex_lock(&e->mu);
+            e->decoding--;
+            if (e->pool) { /* the planes are done with: the buffer serves the next decode */
+                e->pool[e->pool_free++] = sl->buf;
+                sl->buf = NULL;
+                sl->info.planes = NULL;
+            }
             if (rc) {
                 sl->status = rc;
                 snprintf(sl->err, sizeof sl->err, "%s", err);
@@ -201,6 +214,18 @@ int tool_stream_run(const tool_producer *producer, const tool_stream_ops *ops, u
     if (w > e.total)
         w = e.total;
     e.window = w;
+    e.decoders = ops->decoders && ops->decoders < threads ? ops->decoders : threads;
+    if (ops->planes_in_work && ops->work && producer->slot_bytes) {
+        e.pool_size = e.decoders < w ? e.decoders : w;
+        e.pool = calloc(e.pool_size, sizeof *e.pool);
+        if (!e.pool)
+            goto oom;
+        for (i = 0; i < e.pool_size; i++) {
+            if (!(e.pool[i] = malloc(producer->slot_bytes)))
+                goto oom;
+            e.pool_free++;
+        }
+    }
     e.slots = calloc(w, sizeof *e.slots);
     e.sink_next = calloc(ops->sink_count, sizeof *e.sink_next);
     e.sink_busy = calloc(ops->sink_count, 1);
@@ -212,7 +237,7 @@ int tool_stream_run(const tool_producer *producer, const tool_stream_ops *ops, u
         sl->planes = calloc(producer->plane_count ? producer->plane_count : 1, sizeof *sl->planes);
         if (!sl->planes)
             goto oom;
-        if (producer->slot_bytes) {
+        if (producer->slot_bytes && !e.pool) {
             sl->buf = malloc(producer->slot_bytes);
             if (!sl->buf)
                 goto oom;
@@ -266,6 +291,9 @@ done:
                 ops->slot_free(ops->user, e.slots[i].user_slot);
         }
     free(e.slots);
+    for (i = 0; i < e.pool_free; i++)
+        free(e.pool[i]);
+    free(e.pool);
     free(e.sink_next);
     free(e.sink_busy);
     return status;

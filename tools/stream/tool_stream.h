@@ -45,6 +45,13 @@ typedef struct tool_stream_ops {
     int (*work)(void *user, void *slot, const tool_band *band, char *err, size_t err_size);
     /* Sink s consumes the bands in order. */
     int (*sink)(void *user, size_t s, void *slot, const tool_band *band, char *err, size_t err_size);
+    /* 1: only the work step reads a band's planes (the sinks see band->planes NULL), so a decode buffer
+     * serves the next band as soon as the work step is done: there are as many decode buffers as bands
+     * decoded at once, not one per band in flight. */
+    int planes_in_work;
+    /* > 0: at most this many bands decoded (and worked on) at once, whatever the thread count (the other
+     * threads run the sinks); 0: as many as threads. */
+    unsigned decoders;
 } tool_stream_ops;
 
 /* Runs the whole image through the sinks with `threads` threads (>= 1; the calling thread is one of them).
