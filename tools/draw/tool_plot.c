@@ -306,8 +306,9 @@ uint64_t tool_plot_memory(const tool_plot *pl, uint32_t src_w, int legend, int l
         out = tool_sat_add(out, tool_sat_mul(w, 3u * TOOL_LABEL_HEIGHT));
     if (legend)
         out = tool_sat_add(out, LEGEND_MAX_BYTES);
-    if (pl->want_tile) /* the tile and its column sums */
-        out = tool_sat_add(out, (uint64_t)TOOL_SHEET_TILE_MAX * TOOL_SHEET_TILE_MAX * 3u + TOOL_SHEET_TILE_MAX * 24u);
+    if (pl->want_tile) /* the tile (held deflated: at most its raw bytes, and the stream), its column sums */
+        out = tool_sat_add(out, (uint64_t)TOOL_SHEET_TILE_MAX * TOOL_SHEET_TILE_MAX * 3u + TOOL_SHEET_TILE_MAX * 24u +
+                                    TOOL_TILE_STATE_BYTES);
     *png_w = w;
     return out;
 }

@@ -9,6 +9,10 @@
 #include <stddef.h>
 #include <stdint.h>
 
+/* The most a tile holds besides its deflated rows (at most its raw 3 * width * height bytes, and a few
+ * bytes a block more for rows that do not compress): the zlib stream and one row of 512 pixels. */
+#define TOOL_TILE_STATE_BYTES (32u << 10)
+
 typedef struct tool_tile {
     uint32_t width, height; /* pixels; 0 x 0: no tile */
     uint32_t rows;          /* rows appended (writing), or read (reading) */

@@ -288,6 +288,23 @@ static int render_sink(void *user, size_t sink, void *p, const tool_band *b, cha
     return group_sink(R, &R->groups[sink - 1], s, b, err, err_size);
 }
 
+/* The bands decoded at once in pass 2: one when the plots' rows (3 bytes a pixel each, times a sweep)
+ * come to at least half the bytes a pixel decodes to, else as many as threads. The shading, filtering and
+ * deflating then take about as long as the decoding, so one decoding thread keeps up while the others run
+ * the work steps and the sinks (measured: --all and Mitsuba's 12 plots of a 16-channel PIZ render lose
+ * no time); and each thread that decodes holds the reader's chunk buffers (OpenEXRCore: 16 MiB for a
+ * 4096 x 32 PIZ chunk of 16 float channels). A producer with no decode buffer is not capped. */
+static unsigned render_decoders(const tool_render *R)
+{
+    uint64_t px = (uint64_t)R->producer->width * R->producer->band_rows, rgb = 0;
+    size_t i;
+    if (R->pass != 2 || !R->producer->slot_bytes || !px)
+        return 0;
+    for (i = 0; i < R->n_plots; i++)
+        rgb += 3u * (R->plots[i].pic.sweep ? R->plots[i].pic.sweep : 1u);
+    return 2u * rgb * px >= R->producer->slot_bytes ? 1u : 0u;
+}
+
 static void render_ops(tool_render *R, tool_stream_ops *ops, size_t sink_count)
 {
     memset(ops, 0, sizeof *ops);
@@ -297,11 +314,8 @@ static void render_ops(tool_render *R, tool_stream_ops *ops, size_t sink_count)
     ops->slot_free = slot_free;
     ops->work = render_work;
     ops->sink = render_sink;
-    /* pass 2: the planes are read in the work step only (filter images, reduce); when the sinks shade
-     * (many plots) one band is decoded at a time, the other threads shading and deflating: a decoding
-     * thread holds OpenEXRCore's chunk buffers (tens of MiB for a wide file of many channels) */
-    ops->planes_in_work = R->pass == 2;
-    ops->decoders = R->pass == 2 && R->shade_in_sinks ? 1u : 0u;
+    ops->planes_in_work = R->pass == 2; /* pass 2 reads them in the work step only (filter images, reduce) */
+    ops->decoders = render_decoders(R);
 }
 
 int tool_render_exposure(tool_render *R, unsigned threads, char *err, size_t err_size)

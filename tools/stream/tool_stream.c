@@ -3,7 +3,8 @@
  * One mutex and one condition variable guard all scheduling state; the work itself (decode, reduce,
  * shade, PNG rows) runs unlocked. Every thread loops: first it looks for a sink whose next band is ready
  * (consuming frees memory), otherwise it claims the next band to decode if the window has room,
- * otherwise it waits. A band's slot is recycled once every sink has consumed it.
+ * otherwise it waits. A band's slot is recycled once every sink has consumed it; its decode buffer too, or
+ * (ops->planes_in_work) as soon as its work step is done, from a pool of one per thread.
  */
 #include "tool_stream.h"
 
@@ -40,7 +41,7 @@ typedef struct stream_engine {
     uint32_t *sink_next;
     unsigned char *sink_busy;
     uint32_t min_next;
-    unsigned decoding, decoders; /* bands being decoded and worked on; the most at once */
+    unsigned decoding, decoders; /* bands being decoded; the most at once */
     void **pool;                 /* planes_in_work: the free decode buffers (pool_free of them) */
     unsigned pool_free, pool_size;
     int abort;
@@ -159,10 +160,13 @@ static void *engine_worker(void *arg)
             sl->info.planes = sl->planes;
             memset(sl->planes, 0, p->plane_count * sizeof *sl->planes);
             rc = p->decode(p->ctx, b, sl->buf, sl->planes, err, sizeof err);
+            pthread_mutex_lock(&e->mu);
+            e->decoding--; /* the next band may be decoded while this one is worked on */
+            pthread_cond_broadcast(&e->cv);
+            pthread_mutex_unlock(&e->mu);
             if (!rc && ops->work)
                 rc = ops->work(ops->user, sl->user_slot, &sl->info, err, sizeof err);
             pthread_mutex_lock(&e->mu);
-            e->decoding--;
             if (e->pool) { /* the planes are done with: the buffer serves the next decode */
                 e->pool[e->pool_free++] = sl->buf;
                 sl->buf = NULL;
@@ -216,7 +220,7 @@ int tool_stream_run(const tool_producer *producer, const tool_stream_ops *ops, u
     e.window = w;
     e.decoders = ops->decoders && ops->decoders < threads ? ops->decoders : threads;
     if (ops->planes_in_work && ops->work && producer->slot_bytes) {
-        e.pool_size = e.decoders < w ? e.decoders : w;
+        e.pool_size = threads < w ? threads : w;
         e.pool = calloc(e.pool_size, sizeof *e.pool);
         if (!e.pool)
             goto oom;

@@ -46,11 +46,12 @@ typedef struct tool_stream_ops {
     /* Sink s consumes the bands in order. */
     int (*sink)(void *user, size_t s, void *slot, const tool_band *band, char *err, size_t err_size);
     /* 1: only the work step reads a band's planes (the sinks see band->planes NULL), so a decode buffer
-     * serves the next band as soon as the work step is done: there are as many decode buffers as bands
-     * decoded at once, not one per band in flight. */
+     * serves the next band as soon as the work step is done: there are as many decode buffers as threads
+     * (at most), not one per band in flight. */
     int planes_in_work;
-    /* > 0: at most this many bands decoded (and worked on) at once, whatever the thread count (the other
-     * threads run the sinks); 0: as many as threads. */
+    /* > 0: at most this many bands decoded at once, whatever the thread count (the other threads run the
+     * work step and the sinks); 0: as many as threads. A decoding thread may hold large buffers (the
+     * OpenEXR reader's, per thread that decodes). */
     unsigned decoders;
 } tool_stream_ops;
 
