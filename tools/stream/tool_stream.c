@@ -191,6 +191,61 @@ static void *engine_worker(void *arg)
     return NULL;
 }
 
+/* The slots of the window (their planes, caller's state and, unless pooled, decode buffers) and the pool
+ * of decode buffers (ops->planes_in_work: one per thread, at most one per slot). 0 or -1 (out of memory:
+ * engine_free frees what was made). */
+static int engine_alloc(stream_engine *e, unsigned threads)
+{
+    const tool_producer *p = e->p;
+    const tool_stream_ops *ops = e->ops;
+    uint32_t i, w = e->window;
+    if (ops->planes_in_work && ops->work && p->slot_bytes) {
+        e->pool_size = threads < w ? threads : w;
+        e->pool = calloc(e->pool_size, sizeof *e->pool);
+        if (!e->pool)
+            return -1;
+        for (i = 0; i < e->pool_size; i++) {
+            if (!(e->pool[i] = malloc(p->slot_bytes)))
+                return -1;
+            e->pool_free++;
+        }
+    }
+    e->slots = calloc(w, sizeof *e->slots);
+    e->sink_next = calloc(ops->sink_count, sizeof *e->sink_next);
+    e->sink_busy = calloc(ops->sink_count, 1);
+    if (!e->slots || !e->sink_next || !e->sink_busy)
+        return -1;
+    for (i = 0; i < w; i++) {
+        stream_slot *sl = &e->slots[i];
+        sl->band = UINT32_MAX;
+        sl->planes = calloc(p->plane_count ? p->plane_count : 1, sizeof *sl->planes);
+        if (!sl->planes)
+            return -1;
+        if (p->slot_bytes && !e->pool && !(sl->buf = malloc(p->slot_bytes)))
+            return -1;
+        if (ops->slot_new && !(sl->user_slot = ops->slot_new(ops->user)))
+            return -1;
+    }
+    return 0;
+}
+
+static void engine_free(stream_engine *e)
+{
+    uint32_t i;
+    for (i = 0; e->slots && i < e->window; i++) {
+        free(e->slots[i].planes);
+        free(e->slots[i].buf);
+        if (e->slots[i].user_slot && e->ops->slot_free)
+            e->ops->slot_free(e->ops->user, e->slots[i].user_slot);
+    }
+    free(e->slots);
+    for (i = 0; i < e->pool_free; i++)
+        free(e->pool[i]);
+    free(e->pool);
+    free(e->sink_next);
+    free(e->sink_busy);
+}
+
 int tool_stream_run(const tool_producer *producer, const tool_stream_ops *ops, unsigned threads,
                     char *err, size_t err_size)
 {
@@ -219,39 +274,8 @@ int tool_stream_run(const tool_producer *producer, const tool_stream_ops *ops, u
         w = e.total;
     e.window = w;
     e.decoders = ops->decoders && ops->decoders < threads ? ops->decoders : threads;
-    if (ops->planes_in_work && ops->work && producer->slot_bytes) {
-        e.pool_size = threads < w ? threads : w;
-        e.pool = calloc(e.pool_size, sizeof *e.pool);
-        if (!e.pool)
-            goto oom;
-        for (i = 0; i < e.pool_size; i++) {
-            if (!(e.pool[i] = malloc(producer->slot_bytes)))
-                goto oom;
-            e.pool_free++;
-        }
-    }
-    e.slots = calloc(w, sizeof *e.slots);
-    e.sink_next = calloc(ops->sink_count, sizeof *e.sink_next);
-    e.sink_busy = calloc(ops->sink_count, 1);
-    if (!e.slots || !e.sink_next || !e.sink_busy)
+    if (engine_alloc(&e, threads) != 0)
         goto oom;
-    for (i = 0; i < w; i++) {
-        stream_slot *sl = &e.slots[i];
-        sl->band = UINT32_MAX;
-        sl->planes = calloc(producer->plane_count ? producer->plane_count : 1, sizeof *sl->planes);
-        if (!sl->planes)
-            goto oom;
-        if (producer->slot_bytes && !e.pool) {
-            sl->buf = malloc(producer->slot_bytes);
-            if (!sl->buf)
-                goto oom;
-        }
-        if (ops->slot_new) {
-            sl->user_slot = ops->slot_new(ops->user);
-            if (!sl->user_slot)
-                goto oom;
-        }
-    }
     if (pthread_mutex_init(&e.mu, NULL) != 0) {
         snprintf(err, err_size, "cannot create a mutex");
         status = TOOL_EXIT_INTERNAL;
@@ -287,18 +311,6 @@ oom:
     snprintf(err, err_size, "out of memory");
     status = TOOL_EXIT_INTERNAL;
 done:
-    if (e.slots)
-        for (i = 0; i < w; i++) {
-            free(e.slots[i].planes);
-            free(e.slots[i].buf);
-            if (e.slots[i].user_slot && ops->slot_free)
-                ops->slot_free(ops->user, e.slots[i].user_slot);
-        }
-    free(e.slots);
-    for (i = 0; i < e.pool_free; i++)
-        free(e.pool[i]);
-    free(e.pool);
-    free(e.sink_next);
-    free(e.sink_busy);
+    engine_free(&e);
     return status;
 }
