@@ -3,7 +3,8 @@ hand-made OpenEXR headers whose plots, contact sheet or band slots would need fa
 --max-memory are refused from the header (exit 2, naming the option), and a real 2^19 x 1 image whose
 contact sheet is built row by row runs within the default budget; the peak resident size of --all stays
 within a bound made from the image's geometry (issue 23: no band holds every plot's rows, the sheet is
-written row by row), whatever the height. The budget's other users have their
+written row by row), whatever the height; and so do --mode dop and --all of a wide 16-channel PIZ render
+(issue 23: OpenEXRCore's chunk buffers per decoding thread, one band decoded at a time for --all). The budget's other users have their
 tests beside their rooms: camera input (test_camera.py), glyphs and spread plots (test_glyphs.py), the
 PNG deflate jobs (test_png.py), many frames (test_frames.py), the option itself (test_options.py).
 
@@ -95,3 +96,33 @@ def t_bounds_all_rss(c):
             check(rc == 0, "--all %dx%d -j%d: exit %d (%s)" % (w, h, j, rc, err.strip()[:200]))
             check(rss <= bound, "--all %dx%d -j%d: %.1f MiB resident, over the bound of %.1f MiB from the geometry"
                   % (w, h, j, rss / 2 ** 20, bound / 2 ** 20))
+
+
+@test("bounds-piz-16-channels-rss")
+def t_bounds_piz_rss(c):
+    # issue 23: a band of a 4096-wide render of 16 float channels (Mitsuba's, PIZ) unpacks to C = 8 MiB
+    # (4096 x 32 lines x 64 bytes). OpenEXRCore's decode of one takes its packed chunk and the PIZ scratch
+    # (each at most C, and 1 MiB of Huffman and wavelet tables); polvis-c decompresses it straight into a
+    # band buffer (C) that serves the next band once reduced: one per thread. Bounds from the geometry:
+    # --mode dop (two threads decoding): 8 MiB for the program + 2 x (3C + 1 MiB) + 4 MiB for the rest
+    # (the plot rows of three bands, the PNG) = 62 MiB; 70 MiB before (a pipeline's own unpacked buffer
+    # and a copy, a band buffer per band in flight). --all (one band decoded at a time when the plots
+    # outweigh the decode): 8 + 2C (band buffers) + (2C + 1) + 3 bands of 45 bytes a pixel (reduced
+    # records, causes, the six filter images' rows) + 36 PNG writers of 320 KiB + 8 MiB for the rest
+    # (the tiles, sub-band rows, keys) = 77 MiB; 96 MiB before. Not a timing.
+    if sanitised(c):
+        return
+    gen = os.path.join(c.build, "polvis-bench-gen")
+    d = c.newdir("pizrss")
+    p = os.path.join(d, "render.exr")
+    rc, _, err = c.run([gen, "mitsuba", "4096", "128", p])
+    check(rc == 0, "polvis-bench-gen: %s" % err.strip()[:200])
+    C = 4096 * 32 * 64
+    band = 4096 * 32 * 45
+    for args, bound in ((["--mode", "dop"], (8 << 20) + 2 * (3 * C + (1 << 20)) + (4 << 20)),
+                        (["--all"], (8 << 20) + 2 * C + (2 * C + (1 << 20)) + 3 * band + PLOTS * (320 << 10) + (8 << 20))):
+        out = os.path.join(d, "dop.png") if args[0] == "--mode" else os.path.join(d, "all") + "/"
+        rc, err, rss = run_rss(c, ["-q", "-j2"] + args + [p, "-o", out])
+        check(rc == 0, "%s -j2: exit %d (%s)" % (args[0], rc, err.strip()[:200]))
+        check(rss <= bound, "%s -j2: %.1f MiB resident, over the bound of %.1f MiB from the geometry"
+              % (args[0], rss / 2 ** 20, bound / 2 ** 20))

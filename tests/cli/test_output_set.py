@@ -1,9 +1,10 @@
 """test_output_set.py - the end-to-end tests of the output set of --all (cli/output_set.c): the plots,
 keys and contact sheet it writes, the same pixels as --mode, and all or none: a blocked key, sheet or
-plot name writes nothing, and a failed decode removes the folder the run made.
+plot name writes nothing, and a failed decode removes the folder the run made; every tile of the sheet
+is the shrink of one plot (its tiles are held deflated while the plots stream).
 
 Expected values: the file list of polvis-c(1) (--all), the codes of expected.py (the spec's
-worked_examples.py).
+worked_examples.py), the tiles shrunk here from the plots' PNGs by the rule of tools/draw/tool_plot.c.
 """
 
 import os
@@ -118,3 +119,57 @@ def t_outputs(c):
     check(not os.path.exists(os.path.join(d, "bad")), "a refused --outputs made its folder")
     rc, _, err = c.pv("--outputs", "dop.none", src)
     check(rc == 1 and "--outputs needs -o DIR/" in err, "--outputs without -o: exit %d, %r" % (rc, err.strip()))
+
+
+def shrink(p, tmax=512):
+    """A plot's contact sheet tile by the rule of tools/draw/tool_plot.c, computed here from its PNG: the
+    factor is the least integer that brings both sides within 512; each tile pixel is the rounded mean
+    ((sum + n/2) // n) of its factor x factor block, the last short block of rows padded by repeating the
+    plot's last row, the last short block of columns averaged over the columns it has."""
+    f = max(-(-p.w // tmax), -(-p.h // tmax), 1)
+    tw, th = -(-p.w // f), -(-p.h // f)
+    out = bytearray()
+    for ty in range(th):
+        ys = [min(y, p.h - 1) for y in range(ty * f, ty * f + f)]
+        for tx in range(tw):
+            xs = range(tx * f, min(p.w, tx * f + f))
+            n = len(xs) * f
+            for ch in range(3):
+                s = sum(p.rgb[3 * (y * p.w + x) + ch] for y in ys for x in xs)
+                out.append((s + n // 2) // n)
+    return tw, th, bytes(out)
+
+
+@test("all-sheet-tiles")
+def t_all_sheet_tiles(c):
+    # issue 23: the tiles are held deflated while the plots stream (tools/draw/tool_tile.c) and read back
+    # as the sheet is written. Every cell of the sheet (3 columns, 12 rows under a 14-px title and a 4-px
+    # gutter, cells as large as the largest tile, a tile centred in its cell, a 14-px caption and a 4-px
+    # gutter below) must be the shrink of one of the 36 plots, each plot's once; 601 x 41 pixels: a factor
+    # of 2 with a short last block of rows and of columns.
+    gen = os.path.join(c.build, "polvis-bench-gen")
+    d = c.newdir("sheettiles")
+    src = os.path.join(d, "m.exr")
+    rc, _, err = c.run([gen, "mono4", "601", "41", src])
+    check(rc == 0, "polvis-bench-gen: %s" % err.strip()[:200])
+    out = os.path.join(d, "out")
+    c.pv_ok("-q", "--all", src, "-o", out + "/")
+    names = [f for f in os.listdir(out) if f.endswith(".png") and ".key." not in f and not f.endswith(".sheet.png")]
+    check(len(names) == 36, "%d plots" % len(names))
+    tiles = {}
+    for f in names:
+        tiles.setdefault(shrink(read_png(os.path.join(out, f))), []).append(f)
+    cw = max(t[0] for t in tiles)
+    ch = max(t[1] for t in tiles)
+    sheet = read_png(os.path.join(out, "m.sheet.png"))
+    check(sheet.h == 18 + 12 * (ch + 18), "sheet %dx%d for cells of %dx%d" % (sheet.w, sheet.h, cw, ch))
+    for r in range(12):
+        for col in range(3):
+            y0, found = 18 + r * (ch + 18), None
+            for (tw, th, px) in tiles:
+                x0 = 4 + col * (cw + 4) + (cw - tw) // 2
+                cell = b"".join(sheet.rgb[3 * ((y0 + y) * sheet.w + x0):3 * ((y0 + y) * sheet.w + x0 + tw)] for y in range(th))
+                if cell == px and tiles[(tw, th, px)]:
+                    found = tiles[(tw, th, px)].pop()
+                    break
+            check(found, "sheet cell (row %d, column %d) is no plot's shrink" % (r, col))
