@@ -316,6 +316,10 @@ static void render_ops(tool_render *R, tool_stream_ops *ops, size_t sink_count)
     ops->sink = render_sink;
     ops->planes_in_work = R->pass == 2; /* pass 2 reads them in the work step only (filter images, reduce) */
     ops->decoders = render_decoders(R);
+    /* when the sinks shade, the work step (reduce, the filter images) is short beside them: one band at a
+     * time in decode and work keeps up, and holds one decode buffer (8 MiB for a band of 4096 x 32
+     * pixels of 16 float channels) */
+    ops->buffers = R->pass == 2 && R->shade_in_sinks ? 1u : 0u;
 }
 
 int tool_render_exposure(tool_render *R, unsigned threads, char *err, size_t err_size)

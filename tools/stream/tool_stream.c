@@ -192,7 +192,7 @@ static void *engine_worker(void *arg)
 }
 
 /* The slots of the window (their planes, caller's state and, unless pooled, decode buffers) and the pool
- * of decode buffers (ops->planes_in_work: one per thread, at most one per slot). 0 or -1 (out of memory:
+ * of decode buffers (ops->planes_in_work: one per thread or ops->buffers, at most one per slot). 0 or -1 (out of memory:
  * engine_free frees what was made). */
 static int engine_alloc(stream_engine *e, unsigned threads)
 {
@@ -200,7 +200,9 @@ static int engine_alloc(stream_engine *e, unsigned threads)
     const tool_stream_ops *ops = e->ops;
     uint32_t i, w = e->window;
     if (ops->planes_in_work && ops->work && p->slot_bytes) {
-        e->pool_size = threads < w ? threads : w;
+        e->pool_size = ops->buffers && ops->buffers < threads ? ops->buffers : threads;
+        if (e->pool_size > w)
+            e->pool_size = w;
         e->pool = calloc(e->pool_size, sizeof *e->pool);
         if (!e->pool)
             return -1;

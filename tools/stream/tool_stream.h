@@ -49,6 +49,9 @@ typedef struct tool_stream_ops {
      * serves the next band as soon as the work step is done: there are as many decode buffers as threads
      * (at most), not one per band in flight. */
     int planes_in_work;
+    /* planes_in_work, > 0: at most this many decode buffers, so at most this many bands decoded or in
+     * their work step at once (a light work step: one band at a time may keep up); 0: one per thread. */
+    unsigned buffers;
     /* > 0: at most this many bands decoded at once, whatever the thread count (the other threads run the
      * work step and the sinks); 0: as many as threads. A decoding thread may hold large buffers (the
      * OpenEXR reader's, per thread that decodes). */
