@@ -3,7 +3,8 @@
  * One mutex and one condition variable guard all scheduling state; the work itself (decode, reduce,
  * shade, PNG rows) runs unlocked. Every thread loops: first it looks for a sink whose next band is ready
  * (consuming frees memory), otherwise it claims the next band to decode if the window has room,
- * otherwise it waits. A band's slot is recycled once every sink has consumed it.
+ * otherwise it waits. A band's slot is recycled once every sink has consumed it; its decode buffer too, or
+ * (ops->planes_in_work) as soon as its work step is done, from a pool of one per thread.
  */
 #include "tool_stream.h"
 
@@ -40,6 +41,9 @@ typedef struct stream_engine {
     uint32_t *sink_next;
     unsigned char *sink_busy;
     uint32_t min_next;
+    unsigned decoding, decoders; /* bands being decoded; the most at once */
+    void **pool;                 /* planes_in_work: the free decode buffers (pool_free of them) */
+    unsigned pool_free, pool_size;
     int abort;
     int status;
     char err[512];
@@ -138,12 +142,16 @@ static void *engine_worker(void *arg)
             continue;
         }
         /* 2. decode the next band if the window allows */
-        if (e->next_claim < e->total && e->next_claim - e->min_next < e->window) {
+        if (e->next_claim < e->total && e->next_claim - e->min_next < e->window && e->decoding < e->decoders &&
+            (!e->pool || e->pool_free > 0)) {
             uint32_t b = e->next_claim++;
             stream_slot *sl = &e->slots[b % e->window];
             int rc;
             sl->band = b;
             sl->state = SLOT_DECODING;
+            e->decoding++;
+            if (e->pool)
+                sl->buf = e->pool[--e->pool_free];
             pthread_mutex_unlock(&e->mu);
             err[0] = '\0';
             sl->info.index = b;
@@ -152,9 +160,18 @@ static void *engine_worker(void *arg)
             sl->info.planes = sl->planes;
             memset(sl->planes, 0, p->plane_count * sizeof *sl->planes);
             rc = p->decode(p->ctx, b, sl->buf, sl->planes, err, sizeof err);
+            pthread_mutex_lock(&e->mu);
+            e->decoding--; /* the next band may be decoded while this one is worked on */
+            pthread_cond_broadcast(&e->cv);
+            pthread_mutex_unlock(&e->mu);
             if (!rc && ops->work)
                 rc = ops->work(ops->user, sl->user_slot, &sl->info, err, sizeof err);
             pthread_mutex_lock(&e->mu);
+            if (e->pool) { /* the planes are done with: the buffer serves the next decode */
+                e->pool[e->pool_free++] = sl->buf;
+                sl->buf = NULL;
+                sl->info.planes = NULL;
+            }
             if (rc) {
                 sl->status = rc;
                 snprintf(sl->err, sizeof sl->err, "%s", err);
@@ -172,6 +189,63 @@ static void *engine_worker(void *arg)
     pthread_cond_broadcast(&e->cv);
     pthread_mutex_unlock(&e->mu);
     return NULL;
+}
+
+/* The slots of the window (their planes, caller's state and, unless pooled, decode buffers) and the pool
+ * of decode buffers (ops->planes_in_work: one per thread or ops->buffers, at most one per slot). 0 or -1 (out of memory:
+ * engine_free frees what was made). */
+static int engine_alloc(stream_engine *e, unsigned threads)
+{
+    const tool_producer *p = e->p;
+    const tool_stream_ops *ops = e->ops;
+    uint32_t i, w = e->window;
+    if (ops->planes_in_work && ops->work && p->slot_bytes) {
+        e->pool_size = ops->buffers && ops->buffers < threads ? ops->buffers : threads;
+        if (e->pool_size > w)
+            e->pool_size = w;
+        e->pool = calloc(e->pool_size, sizeof *e->pool);
+        if (!e->pool)
+            return -1;
+        for (i = 0; i < e->pool_size; i++) {
+            if (!(e->pool[i] = malloc(p->slot_bytes)))
+                return -1;
+            e->pool_free++;
+        }
+    }
+    e->slots = calloc(w, sizeof *e->slots);
+    e->sink_next = calloc(ops->sink_count, sizeof *e->sink_next);
+    e->sink_busy = calloc(ops->sink_count, 1);
+    if (!e->slots || !e->sink_next || !e->sink_busy)
+        return -1;
+    for (i = 0; i < w; i++) {
+        stream_slot *sl = &e->slots[i];
+        sl->band = UINT32_MAX;
+        sl->planes = calloc(p->plane_count ? p->plane_count : 1, sizeof *sl->planes);
+        if (!sl->planes)
+            return -1;
+        if (p->slot_bytes && !e->pool && !(sl->buf = malloc(p->slot_bytes)))
+            return -1;
+        if (ops->slot_new && !(sl->user_slot = ops->slot_new(ops->user)))
+            return -1;
+    }
+    return 0;
+}
+
+static void engine_free(stream_engine *e)
+{
+    uint32_t i;
+    for (i = 0; e->slots && i < e->window; i++) {
+        free(e->slots[i].planes);
+        free(e->slots[i].buf);
+        if (e->slots[i].user_slot && e->ops->slot_free)
+            e->ops->slot_free(e->ops->user, e->slots[i].user_slot);
+    }
+    free(e->slots);
+    for (i = 0; i < e->pool_free; i++)
+        free(e->pool[i]);
+    free(e->pool);
+    free(e->sink_next);
+    free(e->sink_busy);
 }
 
 int tool_stream_run(const tool_producer *producer, const tool_stream_ops *ops, unsigned threads,
@@ -201,28 +275,9 @@ int tool_stream_run(const tool_producer *producer, const tool_stream_ops *ops, u
     if (w > e.total)
         w = e.total;
     e.window = w;
-    e.slots = calloc(w, sizeof *e.slots);
-    e.sink_next = calloc(ops->sink_count, sizeof *e.sink_next);
-    e.sink_busy = calloc(ops->sink_count, 1);
-    if (!e.slots || !e.sink_next || !e.sink_busy)
+    e.decoders = ops->decoders && ops->decoders < threads ? ops->decoders : threads;
+    if (engine_alloc(&e, threads) != 0)
         goto oom;
-    for (i = 0; i < w; i++) {
-        stream_slot *sl = &e.slots[i];
-        sl->band = UINT32_MAX;
-        sl->planes = calloc(producer->plane_count ? producer->plane_count : 1, sizeof *sl->planes);
-        if (!sl->planes)
-            goto oom;
-        if (producer->slot_bytes) {
-            sl->buf = malloc(producer->slot_bytes);
-            if (!sl->buf)
-                goto oom;
-        }
-        if (ops->slot_new) {
-            sl->user_slot = ops->slot_new(ops->user);
-            if (!sl->user_slot)
-                goto oom;
-        }
-    }
     if (pthread_mutex_init(&e.mu, NULL) != 0) {
         snprintf(err, err_size, "cannot create a mutex");
         status = TOOL_EXIT_INTERNAL;
@@ -258,15 +313,6 @@ oom:
     snprintf(err, err_size, "out of memory");
     status = TOOL_EXIT_INTERNAL;
 done:
-    if (e.slots)
-        for (i = 0; i < w; i++) {
-            free(e.slots[i].planes);
-            free(e.slots[i].buf);
-            if (e.slots[i].user_slot && ops->slot_free)
-                ops->slot_free(ops->user, e.slots[i].user_slot);
-        }
-    free(e.slots);
-    free(e.sink_next);
-    free(e.sink_busy);
+    engine_free(&e);
     return status;
 }
