@@ -320,6 +320,7 @@ static void render_ops(tool_render *R, tool_stream_ops *ops, size_t sink_count)
      * time in decode and work keeps up, and holds one decode buffer (8 MiB for a band of 4096 x 32
      * pixels of 16 float channels) */
     ops->buffers = R->pass == 2 && R->shade_in_sinks ? 1u : 0u;
+    ops->decode_first = ops->buffers == 1u; /* the one buffer's next decode beside the sinks */
 }
 
 int tool_render_exposure(tool_render *R, unsigned threads, char *err, size_t err_size)

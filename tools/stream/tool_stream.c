@@ -89,6 +89,14 @@ static void engine_update_min(stream_engine *e)
     }
 }
 
+/* Caller holds the lock: whether the next band may be claimed for decoding now (the window, the cap on
+ * bands decoded at once, a free pooled buffer). */
+static int engine_can_decode(const stream_engine *e)
+{
+    return e->next_claim < e->total && e->next_claim - e->min_next < e->window && e->decoding < e->decoders &&
+           (!e->pool || e->pool_free > 0);
+}
+
 static void *engine_worker(void *arg)
 {
     stream_engine *e = arg;
@@ -102,8 +110,8 @@ static void *engine_worker(void *arg)
         int found = 0;
         if (e->abort)
             break;
-        /* 1. a sink whose next band is ready */
-        for (s = 0; s < ops->sink_count && !e->abort; s++) {
+        /* 1. a sink whose next band is ready (after a decode that can start now, when decodes come first) */
+        for (s = 0; s < ops->sink_count && !e->abort && !(e->ops->decode_first && engine_can_decode(e)); s++) {
             uint32_t b = e->sink_next[s];
             stream_slot *sl;
             if (e->sink_busy[s] || b >= e->total)
@@ -142,8 +150,7 @@ static void *engine_worker(void *arg)
             continue;
         }
         /* 2. decode the next band if the window allows */
-        if (e->next_claim < e->total && e->next_claim - e->min_next < e->window && e->decoding < e->decoders &&
-            (!e->pool || e->pool_free > 0)) {
+        if (engine_can_decode(e)) {
             uint32_t b = e->next_claim++;
             stream_slot *sl = &e->slots[b % e->window];
             int rc;

@@ -56,6 +56,10 @@ typedef struct tool_stream_ops {
      * work step and the sinks); 0: as many as threads. A decoding thread may hold large buffers (the
      * OpenEXR reader's, per thread that decodes). */
     unsigned decoders;
+    /* 1: a thread starts a decode that may start (window, decoders, buffers) before it runs a sink, so that
+     * with few decode buffers the next band decodes while the other threads run this band's sinks;
+     * 0: ready sinks first. */
+    int decode_first;
 } tool_stream_ops;
 
 /* Runs the whole image through the sinks with `threads` threads (>= 1; the calling thread is one of them).
