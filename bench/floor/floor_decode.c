@@ -5,8 +5,10 @@
  * Decodes every chunk of one part (level 0 of tiled parts) of each file with OpenEXRCore, exactly as
  * polvis-c's reader does (exr_decoding_initialize for a thread's first chunk, exr_decoding_update for the
  * next ones, so that OpenEXRCore's buffers are reused; choose_default_routines / run, samples unpacked
- * in their stored type into a band buffer), on N threads that take chunks in order, and throws the
- * pixels away. --skip leaves channels unpacked (polvis-c does not unpack the channels it does not need, e.g.
+ * in their stored type into a band buffer; a compressed scan-line chunk whose channels are all sampled
+ * 1 1 is decompressed straight into the band buffer and not unpacked, as tools/exr/tool_exr_bands.c
+ * does on a little-endian machine for any compression but NONE, B44 and B44A), on N threads that take
+ * chunks in order, and throws the pixels away. --skip leaves channels unpacked (polvis-c does not unpack the channels it does not need, e.g.
  * R,G,B,A of a Mitsuba render; the chunk is decompressed whole either way). Linked against the same
  * OpenEXRCore as polvis-c (third_party/openexr.mk).
  *
@@ -34,6 +36,7 @@ typedef struct job {
     int tiles_x;                /* tiled: tiles per row of level 0 */
     int32_t y0, lines;          /* scanline: first line, lines per chunk */
     const char *skip;           /* comma-separated channel names */
+    int direct;                 /* compressed scan-line chunks are decompressed into the band buffer */
     pthread_mutex_t lock;
     int next;                   /* next chunk index to decode */
     int failed;
@@ -71,6 +74,40 @@ static void fail(job *j, const char *what, int idx, exr_result_t rv)
     pthread_mutex_unlock(&j->lock);
 }
 
+/* Runs pipeline d with its decompressor writing into buf (OpenEXRCore's unpacked lines) instead of its
+ * own unpacked buffer, nothing unpacked (tool_exr_bands.c's run_into). */
+static exr_result_t run_into(exr_const_context_t ctx, int part, exr_decode_pipeline_t *d, void *buf, size_t size)
+{
+    void *own = d->unpacked_buffer;
+    size_t own_size = d->unpacked_alloc_size;
+    exr_result_t rv;
+    d->unpacked_buffer = buf;
+    d->unpacked_alloc_size = size;
+    d->unpack_and_convert_fn = NULL;
+    rv = exr_decoding_run(ctx, part, d);
+    d->unpacked_buffer = own;
+    d->unpacked_alloc_size = own_size;
+    return rv;
+}
+
+/* Whether the part's compressed scan-line chunks are decompressed straight into the band buffer (the
+ * condition of tool_exr_bands.c's can_direct). */
+static int can_direct(exr_const_context_t ctx, int part, int tiled, const exr_attr_chlist_t *chl)
+{
+    const uint16_t one = 1;
+    unsigned char lsb;
+    exr_compression_t comp;
+    int i;
+    memcpy(&lsb, &one, 1);
+    if (tiled || !lsb || exr_get_compression(ctx, part, &comp) != EXR_ERR_SUCCESS || comp == EXR_COMPRESSION_NONE ||
+        comp == EXR_COMPRESSION_B44 || comp == EXR_COMPRESSION_B44A)
+        return 0;
+    for (i = 0; i < chl->num_channels; i++)
+        if (chl->entries[i].x_sampling != 1 || chl->entries[i].y_sampling != 1)
+            return 0;
+    return 1;
+}
+
 static void *worker(void *arg)
 {
     job *j = arg;
@@ -83,7 +120,7 @@ static void *worker(void *arg)
         exr_chunk_info_t ci;
         exr_result_t rv;
         size_t need = 0, off = 0;
-        int idx, c;
+        int idx, c, direct;
 
         pthread_mutex_lock(&j->lock);
         idx = j->failed ? j->chunks : j->next++;
@@ -106,6 +143,7 @@ static void *worker(void *arg)
         }
         for (c = 0; c < d.channel_count; c++)
             need += (size_t)d.channels[c].width * (size_t)d.channels[c].height * d.channels[c].bytes_per_element;
+        direct = j->direct && ci.packed_size != ci.unpacked_size && ci.unpacked_size == need;
         if (need > cap) {
             unsigned char *nb = realloc(buf, need ? need : 1);
             if (!nb) {
@@ -130,7 +168,7 @@ static void *worker(void *arg)
         }
         rv = exr_decoding_choose_default_routines(j->ctx, j->part, &d);
         if (rv == EXR_ERR_SUCCESS)
-            rv = exr_decoding_run(j->ctx, j->part, &d);
+            rv = direct ? run_into(j->ctx, j->part, &d, buf, need) : exr_decoding_run(j->ctx, j->part, &d);
         if (rv != EXR_ERR_SUCCESS) {
             fail(j, "decoding", idx, rv);
             break;
@@ -187,6 +225,7 @@ static int decode_file(const char *path, int part, int threads, const char *skip
     j.part = part;
     j.tiled = storage == EXR_STORAGE_TILED;
     j.skip = skip;
+    j.direct = can_direct(ctx, part, j.tiled, chl);
     {
         int64_t w = (int64_t)dw.max.x - dw.min.x + 1, h = (int64_t)dw.max.y - dw.min.y + 1;
         int32_t tw = 0, th = 0;
