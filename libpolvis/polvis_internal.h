@@ -202,10 +202,9 @@ double polvis__sample_at(const polvis_plane *pl, uint32_t x, uint32_t y);
 
 double polvis__cie_xbar(double lambda_nm); /* spec 1.1 Appendix A.2 (polvis_cie_xz.c) */
 /* Spec 1.2, section 21 (polvis_wheel.c): the linear colour W of the wheel (POLVIS_WHEEL_*, checked) at
- * the angle of (S1, S2); the CET-CBC1 table of Appendix F (polvis_wheel_table.c, generated). */
+ * the angle of (S1, S2); the wheels' linear colours (polvis_wheel_table.c, generated from Appendix F). */
 void polvis__wheel_colour(uint32_t wheel, double s1, double s2, double c[3]);
-extern const double polvis__wheel_cbc1[256][3];
-extern const double polvis__wheel_cbc1_lin[256][3]; /* (21.4) of each entry of polvis__wheel_cbc1 */
+extern const double polvis__wheel_cbc1_lin[256][3]; /* (21.4) of each entry of CET-CBC1 */
 extern const double polvis__wheel_hsv_lin[256];     /* (21.4) of code / 255 */
 /* Spec 1.2, 22.1 (polvis_pixel.c): the palette colours [palette][K1+, K1-, K2+, K2-][R, G, B]. */
 extern const double polvis__palette_k[2][4][3];

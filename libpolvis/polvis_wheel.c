@@ -2,7 +2,7 @@
  *
  * Spec sections: 21.1 (the wheel coordinate t: polanalyser's angle mod pi over pi), 21.2 (wheel `hsv`:
  * OpenCV's 8-bit HSV at S = V = 255 in exact integers), 21.3 (wheel `cyclic`: the nearest entry of the
- * CET-CBC1 table of Appendix F, polvis_wheel_table.c), 21.4 (the sRGB-encoded wheel value to linear
+ * CET-CBC1 table of Appendix F, spec/wheel-cet-cbc1.csv), 21.4 (the sRGB-encoded wheel value to linear
  * light: polvis_wheel_table.c holds lin of every value of both wheels, so no pixel calls pow). The
  * modes that use a wheel (21.5) are shaded by polvis_pixel.c; this file gives the colour W.
  *

@@ -50,7 +50,6 @@ GENERATED = {
     "libpolvis/polvis_cie.c": "libpolvis/gen/gen_cie_table.py",
     "libpolvis/polvis_cie_xz.c": "libpolvis/gen/gen_cie_xz_table.py",
     "libpolvis/polvis_enc_table.h": "libpolvis/gen/gen_enc_table.py",
-    "libpolvis/polvis_wheel_table.c": "libpolvis/gen/gen_wheel_table.py",
 }
 GENERATED_MARK = re.compile(r"do not edit", re.I)
 # The public header: one file that users include, its declarations documented in place. Its comment

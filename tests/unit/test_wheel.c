@@ -8,8 +8,8 @@
  *   - and, as a measurement printed but not asserted, how far `aolp-dolp` (linear light) is from
  *     polanalyser's value = DoLP (sRGB codes), Clarification 33.
  * Also the wheel API's arguments and the round trip of 21.4 for every code, and the tables of
- * polvis_wheel_table.c: T against spec/wheel-cet-cbc1.csv, and each linear value bit for bit against
- * (21.4) evaluated here with the C library's pow. */
+ * polvis_wheel_table.c: each linear value bit for bit against (21.4) of spec/wheel-cet-cbc1.csv's entry
+ * (or of code / 255), evaluated here with the C library's pow. */
 #include "unit_helpers.h"
 #include "polvis_internal.h"
 
@@ -110,7 +110,6 @@ static void wheel_tables_are_the_csv_and_rule_21_4(void **state)
         assert_int_equal(i, rows);
         for (k = 0; k < 3; k++) {
             assert_int_equal(unit_read_double(f[k + 1], &v[k]), 0);
-            assert_true(same_bits(polvis__wheel_cbc1[i][k], v[k]));
             assert_true(same_bits(polvis__wheel_cbc1_lin[i][k], rule_lin(v[k])));
         }
         rows++;
