@@ -10,7 +10,8 @@
  * enabled and the value is discarded). A scalar 0.0 from a branch not taken is and(mask, x), +0.0.
  *
  * Spec sections: 2.3 (samples), 2.5 (handedness), 4.5 and 9.1 (reduction), 5 (R9), 7 (R10), 8 (R11),
- * 9.4, 10 (R12), 11.1 (R13, through polvis__encode_rgb); spec 1.1: 17.1 (the component plots S1..S3);
+ * 9.4, 10 (R12), 11.1 (R13: the AVX2 form polvis__k_encode8, else polvis__encode_rgb); spec 1.1:
+ * 17.1 (the component plots S1..S3);
  * spec 1.2: 21.5 (the AoLP modes, with the wheel colour computed per pixel by polvis__soa_wheel, since
  * atan2 stays a scalar libm call), 22 (palettes) and 24.2 (the noise floor).
  *
@@ -51,57 +52,76 @@ static POLVIS__INLINE kvd polvis__k_min1(kvd x)
 /* ---- Encoding (polvis_pixel.c polvis__encode, on values already clamped) ------------------------- */
 
 #if KW == 4
-/* polvis_enc_table.h is included by polvis_kern_avx2.c itself, so that the dependency is visible in
- * the file that has it (tests/make/check_build.py reads #include lines, not #if). */
+/* The rule's y = 255 E(v) + 0.5 of 8 values f of the upper segment (0.0031308 < f <= 1, so 2^-9 <= f),
+ * approximated in binary32: f = m 2^e with m in [1, 2), v^(1/2.4) = m^(5/12) 2^(5e/12), m^(5/12) a
+ * polynomial of degree 6 in m - 1.5 (interpolation at the Chebyshev nodes), 2^(5e/12) a table of the
+ * ten exponents -9..0. Over every binary32 f of the segment the result is within 8.1e-5 of the rule's
+ * binary64 y; rounding a double v to f moves y by at most 7e-6 more (y' v <= 112, times 2^-24); both
+ * well inside POLVIS__ENC_DELTA (polvis_simd.h; tests/unit/test_simd_encode.c checks the bound on every
+ * such f). */
 
-/* The codes of 4 clamped values as 4 int32: the table walk of polvis__encode with the bucket's
- * first row read per lane and both band limits gathered; a value inside a guard band (rare) gets
- * polvis_encode_srgb8, i.e. pow, as in the scalar form. */
-static POLVIS__INLINE __m128i polvis__k_encode(kvd v)
+static POLVIS__INLINE __m256 polvis__k_enc_y8(__m256 f)
 {
-    const kvd lin = k_le(v, k_set1(0.0031308));
-    const __m128i lc = _mm256_cvttpd_epi32(k_add(k_mul(k_set1(255.0), k_mul(k_set1(12.92), v)),
-                                                 k_set1(0.5)));
-    const __m256i key = _mm256_andnot_si256(
-        k_castpd_i(lin), _mm256_sub_epi64(_mm256_srli_epi64(k_castpd_i(v), 45),
-                                          _mm256_set1_epi64x(POLVIS__ENC_KEY0)));
-    const __m256i pick = _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6);
-    int64_t kk[4];
-    int32_t out[4];
-    __m256i i, more;
-    __m128i code;
-    kvd up, ok;
+    const __m256i bits = _mm256_castps_si256(f);
+    const __m256i e = _mm256_sub_epi32(_mm256_srli_epi32(bits, 23), _mm256_set1_epi32(127 - 9));
+    const __m256 m = _mm256_castsi256_ps(_mm256_or_si256(_mm256_and_si256(bits, _mm256_set1_epi32(0x7fffff)),
+                                                         _mm256_set1_epi32(0x3f800000)));
+    const __m256 t = _mm256_sub_ps(m, _mm256_set1_ps(1.5f));
+    const __m256 lo = _mm256_setr_ps(0x1.306fe0p-4f, 0x1.965feap-4f, 0x1.0f38fap-3f, 0x1.6a09e6p-3f,
+                                     0x1.e3437ep-3f, 0x1.428a30p-2f, 0x1.ae89fap-2f, 0x1.1f59acp-1f);
+    const __m256 hi = _mm256_setr_ps(0x1.7f910ep-1f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f, 1.0f);
+    const __m256 s = _mm256_blendv_ps(_mm256_permutevar8x32_ps(lo, e), _mm256_permutevar8x32_ps(hi, e),
+                                      _mm256_castsi256_ps(_mm256_cmpgt_epi32(e, _mm256_set1_epi32(7))));
+    __m256 p = _mm256_set1_ps(-0x1.60c89ep-9f);
+    p = _mm256_add_ps(_mm256_mul_ps(p, t), _mm256_set1_ps(0x1.571c1cp-8f));
+    p = _mm256_add_ps(_mm256_mul_ps(p, t), _mm256_set1_ps(-0x1.3c0f10p-7f));
+    p = _mm256_add_ps(_mm256_mul_ps(p, t), _mm256_set1_ps(0x1.6f6564p-6f));
+    p = _mm256_add_ps(_mm256_mul_ps(p, t), _mm256_set1_ps(-0x1.05f58cp-4f));
+    p = _mm256_add_ps(_mm256_mul_ps(p, t), _mm256_set1_ps(0x1.50ccccp-2f));
+    p = _mm256_add_ps(_mm256_mul_ps(p, t), _mm256_set1_ps(0x1.2f1e22p+0f));
+    /* 255 (1.055 p s - 0.055) + 0.5 = 269.025 p s - 13.525, both constants rounded to binary32 */
+    return _mm256_sub_ps(_mm256_mul_ps(_mm256_set1_ps(269.025f), _mm256_mul_ps(p, s)),
+                         _mm256_set1_ps(13.525f));
+}
+
+/* The codes (spec R13) of 8 values already clamped to [0, 1], a (lanes 0-3) and b (4-7), as 8 int32,
+ * without tables: the linear segment as the rule writes it; above it floor(y) of polvis__k_enc_y8
+ * where that y lies at least POLVIS__ENC_DELTA from an integer, which makes floor(y) the rule's code;
+ * the rest (about 0.2 % of such values) get polvis_encode_srgb8, i.e. the rule itself. */
+static POLVIS__INLINE __m256i polvis__k_encode8(kvd a, kvd b)
+{
+    const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+    const int lin = _mm256_movemask_pd(k_le(a, k_set1(0.0031308)))
+                    | _mm256_movemask_pd(k_le(b, k_set1(0.0031308))) << 4;
+    const __m256i lc = _mm256_setr_m128i(
+        _mm256_cvttpd_epi32(k_add(k_mul(k_set1(255.0), k_mul(k_set1(12.92), a)), k_set1(0.5))),
+        _mm256_cvttpd_epi32(k_add(k_mul(k_set1(255.0), k_mul(k_set1(12.92), b)), k_set1(0.5))));
+    __m256i code, lin32;
+    __m256 y, fr;
     int slow, l;
-    if (_mm256_movemask_pd(lin) == 15) /* all four on the linear segment (zeros, often) */
+    if (lin == 255) /* all eight on the linear segment (zeros, often) */
         return lc;
-    _mm256_storeu_si256((__m256i *)(void *)kk, key);
-    i = _mm256_setr_epi64x(polvis__enc_start[kk[0]], polvis__enc_start[kk[1]],
-                           polvis__enc_start[kk[2]], polvis__enc_start[kk[3]]);
-    /* more: all ones where row i + 1 exists */
-    more = _mm256_cmpgt_epi64(_mm256_set1_epi64x(POLVIS__ENC_ROWS - 1), i);
-    up = k_and(k_le(_mm256_i64gather_pd(&polvis__enc_band[0][0],
-                                        _mm256_slli_epi64(_mm256_sub_epi64(i, more), 1), 8), v),
-               k_casti_pd(more));
-    i = _mm256_sub_epi64(i, k_castpd_i(up));
-    ok = k_gt(v, _mm256_i64gather_pd(&polvis__enc_band[0][1], _mm256_slli_epi64(i, 1), 8));
-    code = _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
-        _mm256_add_epi64(i, _mm256_set1_epi64x(POLVIS__ENC_FIRST)), pick));
-    code = _mm_or_si128(_mm_and_si128(_mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
-                                          k_castpd_i(lin), pick)), lc),
-                        _mm_andnot_si128(_mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
-                                             k_castpd_i(lin), pick)), code));
-    slow = ~_mm256_movemask_pd(_mm256_or_pd(lin, ok)) & 15;
-    if (slow == 0)
-        return code;
-    {
-        double t[4];
-        _mm_storeu_si128((__m128i *)(void *)out, code);
-        k_storeu(t, v);
-        for (l = 0; l < 4; l++)
+    y = polvis__k_enc_y8(_mm256_setr_m128(_mm256_cvtpd_ps(a), _mm256_cvtpd_ps(b)));
+    code = _mm256_cvttps_epi32(y); /* y > 10 above the linear segment: truncation is floor */
+    fr = _mm256_sub_ps(y, _mm256_cvtepi32_ps(code));
+    slow = _mm256_movemask_ps(_mm256_or_ps(
+               _mm256_cmp_ps(fr, _mm256_set1_ps(POLVIS__ENC_DELTA), _CMP_LT_OQ),
+               _mm256_cmp_ps(fr, _mm256_set1_ps(1.0f - POLVIS__ENC_DELTA), _CMP_GT_OQ)))
+           & ~lin;
+    lin32 = _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(lin), bit), bit);
+    code = _mm256_blendv_epi8(code, lc, lin32);
+    if (slow != 0) {
+        double t[8];
+        int32_t out[8];
+        k_storeu(t, a);
+        k_storeu(t + 4, b);
+        _mm256_storeu_si256((__m256i *)(void *)out, code);
+        for (l = 0; l < 8; l++)
             if (slow & (1 << l))
                 out[l] = polvis_encode_srgb8(t[l]);
-        return _mm_loadu_si128((const __m128i *)(const void *)out);
+        code = _mm256_loadu_si256((const __m256i *)(const void *)out);
     }
+    return code;
 }
 
 /* The RGB bytes of 4 pixels from their codes (each 0..255): r0 g0 b0 r1 ... b3 into out[0..11]. */
@@ -281,15 +301,22 @@ static POLVIS__INLINE void polvis__k_encode3(double v[3][POLVIS__BLOCK], size_t 
 {
 #if KW == 4
     uint8_t last[12];
-    size_t p;
-    for (p = 0; p < n; p += KW) {
-        const __m128i r = polvis__k_encode(k_loadu(v[0] + p)), g = polvis__k_encode(k_loadu(v[1] + p));
-        const __m128i b = polvis__k_encode(k_loadu(v[2] + p));
-        if (n - p >= KW) {
-            polvis__k_rgb4(r, g, b, rgb + 3 * p);
-        } else {
-            polvis__k_rgb4(r, g, b, last);
-            memcpy(rgb + 3 * p, last, 3 * (n - p));
+    __m256i c[3];
+    size_t p, q;
+    int i, h;
+    for (p = 0; p < n; p += 2 * KW) {
+        for (i = 0; i < 3; i++) /* the upper half only where one of its pixels is wanted */
+            c[i] = polvis__k_encode8(k_loadu(v[i] + p), n - p > KW ? k_loadu(v[i] + p + KW) : k_zero());
+        for (h = 0; h < 2 && (q = p + (size_t)h * KW) < n; h++) {
+            const __m128i r = h ? _mm256_extracti128_si256(c[0], 1) : _mm256_castsi256_si128(c[0]);
+            const __m128i g = h ? _mm256_extracti128_si256(c[1], 1) : _mm256_castsi256_si128(c[1]);
+            const __m128i b = h ? _mm256_extracti128_si256(c[2], 1) : _mm256_castsi256_si128(c[2]);
+            if (n - q >= KW) {
+                polvis__k_rgb4(r, g, b, rgb + 3 * q);
+            } else {
+                polvis__k_rgb4(r, g, b, last);
+                memcpy(rgb + 3 * q, last, 3 * (n - q));
+            }
         }
     }
 #else

@@ -41,9 +41,14 @@ typedef __m256i kvi;
 #define k_casti_pd(a) _mm256_castsi256_pd(a)
 #define k_i_storeu(p, a) _mm256_storeu_si256((__m256i *)(void *)(p), a)
 
-#include "polvis_enc_table.h"
 #include "polvis_kern.h"
 #include "polvis_reduce.h"
+
+/* polvis__k_enc_y8 of 8 floats, for the tests (polvis_simd.h). */
+void polvis__enc_y8_avx2(const float f[8], float y[8])
+{
+    _mm256_storeu_ps(y, polvis__k_enc_y8(_mm256_loadu_ps(f)));
+}
 
 /* The reference reduction (polvis_reduce.h), compiled for AVX2. */
 void polvis__reduce_block_avx2(const polvis__red *red, const polvis_plane *planes, uint32_t x0,

@@ -11,8 +11,11 @@
  * evaluate every IEEE binary64 operation of the scalar form, with the same operands in the same order
  * (no fused multiply-add: -ffp-contract=off, and -mavx2 does not enable FMA), so each lane is the
  * scalar result bit for bit. Only sqrt, +, -, *, / and compares are vectorised (all correctly rounded
- * or exact); pow (the encoder's rare slow path) stays a scalar libm call. tests/unit/test_simd_shade.c
- * and test_simd_reduce.c check each form against the scalar one over millions of random and edge-case pixels.
+ * or exact); pow (the encoder's rare slow path) stays a scalar libm call. The one computation that is
+ * not the scalar form's is the AVX2 encoder's: a binary32 approximation whose floor is the rule's code
+ * wherever it is taken (POLVIS__ENC_DELTA below; tests/unit/test_simd_encode.c). tests/unit/
+ * test_simd_shade.c and test_simd_reduce.c check each form against the scalar one over millions of
+ * random and edge-case pixels.
  * The camera kernel (polvis_camkern.h, polvis_mosaic.h) takes the same choice, through polvis__isa().
  *
  * SPDX-License-Identifier: MIT
@@ -89,6 +92,12 @@ void polvis__shade_block_avx2(const polvis_render_params *params, const polvis__
                               const uint8_t *causes, size_t n, uint8_t *rgb);
 void polvis__encode_block_sse2(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
 void polvis__encode_block_avx2(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
+/* The AVX2 encoder's approximation of the rule's y = 255 E(f) + 0.5 for 8 binary32 f with
+ * 0.0031308 < f <= 1 (polvis_kern.h polvis__k_enc_y8): for the tests. Where it lies at least
+ * POLVIS__ENC_DELTA from an integer, the encoder takes its floor as the code; elsewhere it applies the
+ * rule. Sound because it never lies POLVIS__ENC_DELTA - 1e-5 or more from the rule's y (of f). */
+void polvis__enc_y8_avx2(const float f[8], float y[8]);
+#define POLVIS__ENC_DELTA 0x1p-10f
 #else
 #define POLVIS__HAVE_X86 0
 #endif
