@@ -259,39 +259,46 @@ static POLVIS__INLINE kvd polvis__k_mode_cf(const polvis_render_params *params, 
     return polvis__k_colour(mode, params->palette, valid, l2, pp, s0, s1, s2, s3, c);
 }
 
+/* The overlay (R11) of F and C of the lanes from pixel p, for an output of overlay `overlay` and exposure
+ * k: clamp01(polvis__linear(...)) into v[0..2][p], what the encoder takes. */
+static POLVIS__INLINE void polvis__k_overlay(uint32_t overlay, double k, const polvis__soa *soa, size_t p,
+                                             kvd f, const kvd c[3], double v[3][POLVIS__BLOCK])
+{
+    kvd o[3], g, h;
+    int i;
+    switch (overlay) {
+    case POLVIS_OVERLAY_NONE:
+        for (i = 0; i < 3; i++)
+            o[i] = k_mul(f, c[i]);
+        break;
+    case POLVIS_OVERLAY_DIRECT:
+        g = polvis__k_clamp01(k_mul(k_set1(k), k_loadu(soa->v[4] + p)));
+        h = k_mul(k_sub(k_set1(1.0), f), g);
+        for (i = 0; i < 3; i++)
+            o[i] = k_add(k_mul(f, k_mul(f, c[i])), h);
+        break;
+    default: /* LUMINANCE */
+        g = polvis__k_clamp01(k_mul(k_set1(k), k_loadu(soa->v[4] + p)));
+        h = k_mul(k_sub(k_set1(1.0), f), g);
+        for (i = 0; i < 3; i++)
+            o[i] = k_add(k_mul(f, k_mul(g, k_mul(f, c[i]))), h);
+        break;
+    }
+    for (i = 0; i < 3; i++)
+        k_storeu(v[i] + p, polvis__k_clamp01(o[i]));
+}
+
 /* The clamped linear outputs clamp01(polvis__linear(...)) of n <= POLVIS__BLOCK pixels (every mode but
  * SANITY; the AoLP modes read soa->w, which must hold params->wheel) into v[0..2][p]: what the encoder
  * takes. */
 void POLVIS__K(polvis__linear_block)(const polvis_render_params *params, const polvis__soa *soa,
                                      size_t n, double v[3][POLVIS__BLOCK])
 {
-    const uint32_t overlay = params->overlay;
-    const double k = params->exposure;
     size_t p;
     for (p = 0; p < n; p += KW) {
-        kvd c[3], o[3], f, g, h;
-        int i;
-        f = polvis__k_mode_cf(params, soa, p, c);
-        switch (overlay) {
-        case POLVIS_OVERLAY_NONE:
-            for (i = 0; i < 3; i++)
-                o[i] = k_mul(f, c[i]);
-            break;
-        case POLVIS_OVERLAY_DIRECT:
-            g = polvis__k_clamp01(k_mul(k_set1(k), k_loadu(soa->v[4] + p)));
-            h = k_mul(k_sub(k_set1(1.0), f), g);
-            for (i = 0; i < 3; i++)
-                o[i] = k_add(k_mul(f, k_mul(f, c[i])), h);
-            break;
-        default: /* LUMINANCE */
-            g = polvis__k_clamp01(k_mul(k_set1(k), k_loadu(soa->v[4] + p)));
-            h = k_mul(k_sub(k_set1(1.0), f), g);
-            for (i = 0; i < 3; i++)
-                o[i] = k_add(k_mul(f, k_mul(g, k_mul(f, c[i]))), h);
-            break;
-        }
-        for (i = 0; i < 3; i++)
-            k_storeu(v[i] + p, polvis__k_clamp01(o[i]));
+        kvd c[3];
+        const kvd f = polvis__k_mode_cf(params, soa, p, c);
+        polvis__k_overlay(params->overlay, params->exposure, soa, p, f, c, v);
     }
 }
 
@@ -325,14 +332,21 @@ static POLVIS__INLINE void polvis__k_encode3(double v[3][POLVIS__BLOCK], size_t 
 }
 
 /* SANITY never comes here: polvis_render.c shades it with the scalar form, which is faster for its
- * flags and grey values. */
-void POLVIS__K(polvis__shade_block)(const polvis_render_params *params, const polvis__soa *soa,
-                                    const uint8_t *causes, size_t n, uint8_t *rgb)
+ * flags and grey values. The m <= POLVIS__SAME outputs params[j] into rgb[j] have the same F and C
+ * (polvis_simd.h), computed once per vector; each output's overlay and encoding follow. */
+void POLVIS__K(polvis__shade_block)(const polvis_render_params *const *params, size_t m,
+                                    const polvis__soa *soa, size_t n, uint8_t *const *rgb)
 {
-    double v[3][POLVIS__BLOCK];
-    (void)causes;
-    POLVIS__K(polvis__linear_block)(params, soa, n, v);
-    polvis__k_encode3(v, n, rgb);
+    double v[POLVIS__SAME][3][POLVIS__BLOCK];
+    size_t p, j;
+    for (p = 0; p < n; p += KW) {
+        kvd c[3];
+        const kvd f = polvis__k_mode_cf(params[0], soa, p, c);
+        for (j = 0; j < m; j++)
+            polvis__k_overlay(params[j]->overlay, params[j]->exposure, soa, p, f, c, v[j]);
+    }
+    for (j = 0; j < m; j++)
+        polvis__k_encode3(v[j], n, rgb[j]);
 }
 
 /* polvis_encode_srgb8 (clamp01, then R13) of k * v[c][p] for n <= POLVIS__BLOCK pixels into

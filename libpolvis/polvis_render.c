@@ -219,24 +219,35 @@ static void polvis__reduce_soa_isa(int isa, const polvis__red *red, const polvis
     polvis__reduce_block_soa(red, planes, x0, y, n, soa);
 }
 
-/* A block of n <= POLVIS__BLOCK records already in soa, with a vector form; not for SANITY, which
- * every form shades with the scalar polvis__shade_run (its outputs are flag colours and the grey,
- * mostly 0, which the scalar encoder's shortcuts handle faster than a vector form). An AoLP mode first
- * gets its wheel's colours into soa (once per block and wheel). */
-static void polvis__shade_soa(int isa, const polvis_render_params *params, polvis__soa *soa,
-                              const uint8_t *causes, size_t n, uint8_t *rgb)
+/* A block of n <= POLVIS__BLOCK records already in soa, with a vector form, into m <= POLVIS__SAME
+ * outputs params[j] -> rgb[j] of the same F and C (polvis__same_colour); not for SANITY, which every
+ * form shades with the scalar polvis__shade_run (its outputs are flag colours and the grey, mostly 0,
+ * which the scalar encoder's shortcuts handle faster than a vector form). An AoLP mode first gets its
+ * wheel's colours into soa (once per block and wheel). */
+static void polvis__shade_soa(int isa, const polvis_render_params *const *params, size_t m,
+                              polvis__soa *soa, size_t n, uint8_t *const *rgb)
 {
-    if (params->mode >= POLVIS_MODE_AOLP)
-        polvis__soa_wheel(soa, params->wheel, n);
+    if (params[0]->mode >= POLVIS_MODE_AOLP)
+        polvis__soa_wheel(soa, params[0]->wheel, n);
 #if POLVIS__HAVE_X86 && defined(__SSE2__)
     if (isa == POLVIS__ISA_AVX2) {
-        polvis__shade_block_avx2(params, soa, causes, n, rgb);
+        polvis__shade_block_avx2(params, m, soa, n, rgb);
         return;
     }
-    polvis__shade_block_sse2(params, soa, causes, n, rgb);
+    polvis__shade_block_sse2(params, m, soa, n, rgb);
 #else
-    (void)isa, (void)params, (void)soa, (void)causes, (void)n, (void)rgb;
+    (void)isa, (void)params, (void)m, (void)soa, (void)n, (void)rgb;
 #endif
+}
+
+/* Whether a and b (checked params of one vector mode) have the same F and C, which polvis__mode_cf
+ * computes from the mode, the palette, the noise floor, the wheel and, in the raw component form, the
+ * exposure: then they differ at most in the overlay and the exposure of the overlay's grey. */
+static int polvis__same_colour(const polvis_render_params *a, const polvis_render_params *b)
+{
+    const uint32_t raw = a->flags & POLVIS_RENDER_RAW;
+    return a->mode == b->mode && a->palette == b->palette && a->min_s0 == b->min_s0 && a->wheel == b->wheel
+           && raw == (b->flags & POLVIS_RENDER_RAW) && (raw == 0u || a->exposure == b->exposure);
 }
 
 /* Whether the mode has a vector form: every mode (with either palette and any noise floor) but SANITY,
@@ -259,8 +270,9 @@ static void polvis__shade_isa(int isa, const polvis_render_params *params, const
     }
     for (x = 0; x < n; x += POLVIS__BLOCK) {
         const size_t m = n - x < POLVIS__BLOCK ? n - x : POLVIS__BLOCK;
+        uint8_t *out = rgb + 3 * x;
         polvis__soa_load(reduced + x * POLVIS_REDUCED_STRIDE, m, &soa);
-        polvis__shade_soa(isa, params, &soa, causes != NULL ? causes + x : NULL, m, rgb + 3 * x);
+        polvis__shade_soa(isa, &params, 1, &soa, m, &out);
     }
 }
 
@@ -436,6 +448,29 @@ static polvis_result polvis__output_get(const polvis_shade_output *o, const uint
     return POLVIS_OK;
 }
 
+/* Shades block `it` (records rec, causes cz, the same in soa) into outputs o[0] and the following ones
+ * (at most `left`) that have its F and C; returns how many it shaded. */
+static size_t polvis__shade_outputs(int isa, const polvis_shade_output *const *o,
+                                    const polvis_render_params *full, size_t left,
+                                    const polvis__blocks *it, const double *rec, const uint8_t *cz,
+                                    polvis__soa *soa)
+{
+    const polvis_render_params *ps[POLVIS__SAME];
+    uint8_t *rgb[POLVIS__SAME];
+    size_t run = 0;
+    do {
+        ps[run] = &full[run];
+        rgb[run] = o[run]->rgb8 + (ptrdiff_t)it->y * o[run]->rgb_stride + (size_t)3 * it->x;
+        run++;
+    } while (isa != POLVIS__ISA_SCALAR && polvis__vector_mode(&full[0]) && run < left && run < POLVIS__SAME
+             && polvis__same_colour(&full[0], &full[run]));
+    if (isa == POLVIS__ISA_SCALAR || !polvis__vector_mode(&full[0]))
+        polvis__shade_run(&full[0], rec, cz, it->n, rgb[0]);
+    else
+        polvis__shade_soa(isa, ps, run, soa, it->n, rgb);
+    return run;
+}
+
 /* Outputs shaded per call of the fused pass (their params on the stack). */
 #define POLVIS__MANY 16
 
@@ -447,7 +482,7 @@ polvis_result polvis_shade_many(const polvis_shade_output *const *outputs, size_
     polvis__soa soa;
     polvis__blocks it;
     polvis_result rc;
-    size_t px, j, first;
+    size_t px, j, first, run;
     double floor0 = 0.0;
     int isa;
     if (outputs == NULL || count == 0 || reduced == NULL || width == 0 || rows == 0
@@ -479,14 +514,8 @@ polvis_result polvis_shade_many(const polvis_shade_output *const *outputs, size_
             const uint8_t *cz = causes != NULL ? causes + it.at : NULL;
             if (isa != POLVIS__ISA_SCALAR)
                 polvis__soa_load(rec, it.n, &soa);
-            for (j = 0; j < m; j++) {
-                const polvis_shade_output *o = outputs[first + j];
-                uint8_t *rgb = o->rgb8 + (ptrdiff_t)it.y * o->rgb_stride + (size_t)3 * it.x;
-                if (isa == POLVIS__ISA_SCALAR || !polvis__vector_mode(&full[j]))
-                    polvis__shade_run(&full[j], rec, cz, it.n, rgb);
-                else
-                    polvis__shade_soa(isa, &full[j], &soa, cz, it.n, rgb);
-            }
+            for (j = 0; j < m; j += run)
+                run = polvis__shade_outputs(isa, outputs + first + j, full + j, m - j, &it, rec, cz, &soa);
         }
     }
     if (counts != NULL && causes != NULL)
@@ -530,7 +559,7 @@ polvis_result polvis_render(const polvis_layout *layout, const polvis_render_par
         uint8_t *out = rgb8 + (ptrdiff_t)it.y * rgb_stride + (size_t)3 * it.x;
         if (direct) {
             polvis__reduce_soa_isa(isa, &ctx, planes, it.x, it.y, it.n, &soa);
-            polvis__shade_soa(isa, params, &soa, NULL, it.n, out);
+            polvis__shade_soa(isa, &params, 1, &soa, it.n, &out);
             continue;
         }
         polvis__reduce_block_isa(isa, &ctx, planes, it.x, it.y, it.n, red, cause);

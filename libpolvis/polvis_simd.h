@@ -71,13 +71,19 @@ void polvis__reduce_block_soa(const polvis__red *red, const polvis_plane *planes
  * except the guard-band case, which calls pow as polvis_encode_srgb8 does (polvis_pixel.c). */
 void polvis__encode_rgb(double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
 
+/* Outputs that polvis__shade_block_x shades together: their F and C are the same because they differ
+ * at most in overlay and, outside the raw component form (which scales S_j by it), in exposure
+ * (polvis_render.c polvis__same_colour). */
+#define POLVIS__SAME 4
+
 /* Per-block kernels of one vector form (x = sse2 or avx2); same contracts as the scalar
  * polvis__reduce_block and polvis__shade_run, except that shade takes the block as a polvis__soa
- * (n <= POLVIS__BLOCK). Declared only where they are built. */
+ * (n <= POLVIS__BLOCK) and shades m <= POLVIS__SAME outputs of the same F and C at once.
+ * Declared only where they are built. */
 #if defined(__x86_64__) || defined(__i386__)
 #define POLVIS__HAVE_X86 1
-void polvis__shade_block_sse2(const polvis_render_params *params, const polvis__soa *soa,
-                              const uint8_t *causes, size_t n, uint8_t *rgb);
+void polvis__shade_block_sse2(const polvis_render_params *const *params, size_t m,
+                              const polvis__soa *soa, size_t n, uint8_t *const *rgb);
 /* The clamped linear outputs the shade kernels encode (every mode but SANITY; for the AoLP modes
  * soa->w must hold params->wheel, polvis__soa_wheel): for the tests. */
 void polvis__linear_block_sse2(const polvis_render_params *params, const polvis__soa *soa,
@@ -88,8 +94,8 @@ void polvis__reduce_block_avx2(const polvis__red *red, const polvis_plane *plane
                                uint32_t y, size_t n, double *reduced, uint8_t *causes);
 void polvis__reduce_block_soa_avx2(const polvis__red *red, const polvis_plane *planes, uint32_t x0,
                                    uint32_t y, size_t n, polvis__soa *soa);
-void polvis__shade_block_avx2(const polvis_render_params *params, const polvis__soa *soa,
-                              const uint8_t *causes, size_t n, uint8_t *rgb);
+void polvis__shade_block_avx2(const polvis_render_params *const *params, size_t m,
+                              const polvis__soa *soa, size_t n, uint8_t *const *rgb);
 void polvis__encode_block_sse2(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
 void polvis__encode_block_avx2(double k, double v[3][POLVIS__BLOCK], size_t n, uint8_t *rgb);
 /* The AVX2 encoder's approximation of the rule's y = 255 E(f) + 0.5 for 8 binary32 f with

@@ -163,6 +163,56 @@ static void linear_values_equal_scalar(void **state)
     }
 }
 
+/* polvis_shade_many shades outputs of the same F and C together (polvis_render.c polvis__same_colour):
+ * runs of one mode that differ in overlay and exposure share, and every parameter that changes F or C
+ * (the raw component form's exposure, the palette, the noise floor, the wheel) ends a run. Each output
+ * against the scalar form's polvis_shade of it alone. */
+static void fused_outputs_equal_scalar(void **state)
+{
+    enum { W = 131, H = 7, N = 12 };
+    static double rec[W * H * POLVIS_REDUCED_STRIDE];
+    static uint8_t got[N][W * H * 3], want[W * H * 3];
+    polvis_render_params rp[N];
+    polvis_shade_output out[N];
+    const polvis_shade_output *outp[N];
+    size_t p;
+    int j, isa;
+    (void)state;
+    for (p = 0; p < (size_t)W * H; p++)
+        unit_edge_record(rec + p * POLVIS_REDUCED_STRIDE);
+    for (j = 0; j < N; j++) {
+        static const uint32_t mode[N] = { POLVIS_MODE_S2, POLVIS_MODE_S2, POLVIS_MODE_S2, POLVIS_MODE_PLANE,
+                                          POLVIS_MODE_PLANE, POLVIS_MODE_DOP, POLVIS_MODE_DOP, POLVIS_MODE_DOP,
+                                          POLVIS_MODE_AOLP, POLVIS_MODE_AOLP, POLVIS_MODE_TOP, POLVIS_MODE_TOP };
+        rp[j] = unit_render_params(mode[j], (uint32_t)j % 3u, j == 1 ? 2.5 : j == 7 ? 0.3 : 1.0);
+        rp[j].flags = j < 2 ? POLVIS_RENDER_RAW : 0u; /* 0, 1: raw, other k; 2: normalised */
+        rp[j].palette = j == 4 ? POLVIS_PALETTE_CB : POLVIS_PALETTE_STANDARD;
+        rp[j].min_s0 = j == 6 ? 0.5 : 0.0;
+        rp[j].wheel = j == 9 ? POLVIS_WHEEL_HSV : POLVIS_WHEEL_CYCLIC;
+        polvis_shade_output_init(&out[j]);
+        out[j].params = &rp[j];
+        out[j].rgb8 = got[j];
+        out[j].rgb_stride = W * 3;
+        outp[j] = &out[j];
+    }
+    for (isa = POLVIS__ISA_SSE2; isa < POLVIS__ISA_COUNT; isa++) {
+        if (!unit_form_available(isa))
+            continue;
+        assert_int_equal(polvis__isa_force(isa), 0);
+        assert_result(polvis_shade_many(outp, N, rec, NULL, W, H, NULL), POLVIS_OK);
+        assert_int_equal(polvis__isa_force(POLVIS__ISA_SCALAR), 0);
+        for (j = 0; j < N; j++) {
+            assert_result(polvis_shade(&rp[j], rec, NULL, W, H, want, W * 3, NULL), POLVIS_OK);
+            for (p = 0; p < (size_t)W * H * 3; p++)
+                if (got[j][p] != want[p])
+                    fail_msg("%s: output %d (%s/%s) pixel %zu: %u, alone in the scalar form %u",
+                             polvis__isa_name(isa), j, polvis_mode_name(rp[j].mode),
+                             polvis_overlay_name(rp[j].overlay), p / 3, got[j][p], want[p]);
+        }
+    }
+    assert_int_equal(polvis__isa_force(-1), 0);
+}
+
 /* The vector path's encoder against polvis_encode_srgb8 (the rule, checked by test_pixel.c) at and
  * around every value where a code changes or the linear segment ends, and at random values. */
 static void vector_encoder_equals_rule(void **state)
@@ -292,6 +342,7 @@ int main(void)
         cmocka_unit_test(vector_encoder_equals_rule),
         cmocka_unit_test(every_form_encodes_thresholds_exactly),
         cmocka_unit_test(shade_forms_equal_scalar),
+        cmocka_unit_test(fused_outputs_equal_scalar),
         cmocka_unit_test(linear_values_equal_scalar),
     };
     unit_test_filter();
