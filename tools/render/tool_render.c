@@ -30,6 +30,13 @@ static uint32_t sub_rows(uint32_t width, uint32_t band_rows)
     return r < 1 ? 1u : r > band_rows ? band_rows : (uint32_t)r;
 }
 
+/* The two modes of an AoLP wheel (spec 21), which polvis_shade_many shades from one wheel colour per
+ * block when they are in one group. */
+static int is_wheel(uint32_t mode)
+{
+    return mode == POLVIS_MODE_AOLP || mode == POLVIS_MODE_AOLP_DOLP;
+}
+
 void tool_render_init(tool_render *R)
 {
     memset(R, 0, sizeof *R);
@@ -49,7 +56,8 @@ int tool_render_plan(tool_render *R)
     for (i = 0; i < R->n_plots; i++) {
         const tool_plot *p = &R->plots[i].pic, *q = i ? &R->plots[i - 1].pic : NULL;
         tool_render_group *g = R->n_groups ? &R->groups[R->n_groups - 1] : NULL;
-        if (g && g->shaded && !p->is_filter && q->mode == p->mode && q->raw == p->raw) {
+        if (g && g->shaded && !p->is_filter && (q->mode == p->mode || (is_wheel(q->mode) && is_wheel(p->mode)))
+            && q->raw == p->raw) {
             g->count++;
             continue;
         }

@@ -9,7 +9,7 @@
  *     sub-bands of sub_rows rows (a small buffer) and shades every plot into the band's RGB rows;
  *     the sinks only hand the rows to the plots;
  *   - many (polvis-c --all): the work step reduces the whole band; each sink (a group: the compositions
- *     of one kind) shades its plots sub-band by sub-band into a small buffer of its own and hands those
+ *     of one kind, or of both AoLP kinds, which then share each block's wheel colours) shades its plots sub-band by sub-band into a small buffer of its own and hands those
  *     rows to the plots, so no band holds every plot's rows.
  * The filter images (spec 16) are made from the band's channels in the work step either way. The bytes
  * are the same both ways (every pixel is reduced and shaded on its own). */
@@ -33,7 +33,7 @@ typedef struct tool_render_plot {
 } tool_render_plot;
 
 /* Plots shaded together and written by one sink: plots[first .. first + count) of one kind (its
- * compositions), or one filter image. */
+ * compositions) or of the two AoLP kinds, or one filter image. */
 typedef struct tool_render_group {
     size_t first, count;
     int shaded;   /* shaded from the reduced pixels (not a filter image) */
