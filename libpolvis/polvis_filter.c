@@ -5,12 +5,14 @@
  * Spec sections: 16.1-16.2 (transmitted intensity of an ideal linear or circular filter), 16.3 (no
  * filter: the intensity image), 16.4-16.5 (per-channel display: RGB per channel, XYZ through the
  * IEC 61966-2-1 matrix, MONO/SPECTRAL/GENERIC grey with the grey weights of 9.1). Every expression
- * is in the written order, binary64, no FMA.
+ * is in the written order, binary64, no FMA. The per-channel intensities of a block come from the
+ * kernel form of polvis_simd.h: the scalar form here, one loop per formula of polvis_filtkern.h's rule,
+ * or the vector form of polvis_filtkern.h (polvis_kern_sse2.c, polvis_kern_avx2.c).
  *
  * SPDX-License-Identifier: MIT
  */
 #include "polvis_internal.h"
-#include "polvis_reduce.h"
+#include "polvis_filtkern.h"
 #include "polvis_simd.h"
 
 /* ---- Spec 16: polariser simulation and intensity ------------------------------------------------ */
@@ -36,14 +38,6 @@ polvis_result polvis_filter_params_init_size(polvis_filter_params *params, size_
     params->size = (uint32_t)size;
     return POLVIS_OK;
 }
-
-/* The filter's coefficients: I = a0*S0 + a1*S1 + a2*S2 + a3*S3 is NOT how it is evaluated (the
- * written order of 16.1-16.2 is); c2 and s2 are cos 2theta and sin 2theta of (16.1). */
-typedef struct polvis__filt {
-    uint32_t filter;
-    double c2, s2;
-    double k;
-} polvis__filt;
 
 static polvis_result polvis__filter_get(const polvis_filter_params *in, polvis__filt *f)
 {
@@ -86,20 +80,6 @@ static polvis_result polvis__filter_get(const polvis_filter_params *in, polvis__
     return POLVIS_OK;
 }
 
-static inline double polvis__transmit(const polvis__filt *f, double s0, double s1, double s2, double s3)
-{
-    switch (f->filter) {
-    case POLVIS_FILTER_LINEAR: return ((s0 + s1 * f->c2) + s2 * f->s2) * 0.5;     /* (16.1) */
-    case POLVIS_FILTER_CIRCULAR_RIGHT: return (s0 + s3) * 0.5;                     /* (16.2) */
-    case POLVIS_FILTER_CIRCULAR_LEFT: return (s0 - s3) * 0.5;                      /* (16.2) */
-    case POLVIS_FILTER_IMAX: return (s0 + sqrt(s1 * s1 + s2 * s2)) * 0.5;          /* (23.1) */
-    case POLVIS_FILTER_IMIN:
-    case POLVIS_FILTER_DIFFUSE: return (s0 - sqrt(s1 * s1 + s2 * s2)) * 0.5;       /* (23.1) */
-    case POLVIS_FILTER_SPECULAR: return sqrt(s1 * s1 + s2 * s2);                   /* (23.1) */
-    default: return s0;                                                            /* (16.3) */
-    }
-}
-
 polvis_result polvis_filter_intensity(const polvis_filter_params *params, const double stokes[4],
                                       double *intensity)
 {
@@ -110,7 +90,7 @@ polvis_result polvis_filter_intensity(const polvis_filter_params *params, const 
     rc = polvis__filter_get(params, &f);
     if (rc != POLVIS_OK)
         return rc;
-    *intensity = polvis__transmit(&f, stokes[0], stokes[1], stokes[2], stokes[3]);
+    *intensity = polvis__transmit_of(f.filter, &f, stokes[0], stokes[1], stokes[2], stokes[3]);
     return POLVIS_OK;
 }
 
@@ -145,57 +125,60 @@ static double polvis__delta(const polvis_layout *lay, uint32_t i)
     return (l[i + 1] - l[i - 1]) / 2.0;
 }
 
-/* The components (bit k = S_k) that the filter's formula reads (polvis__transmit). */
-static unsigned polvis__needs(uint32_t filter)
+/* The scalar form of the filtered intensity of channel i (16.1-16.3, 23.1) of n <= POLVIS__BLOCK pixels of
+ * row y from x0 into t: polvis_filtkern.h's load and rule, one loop per formula. */
+static void polvis__channel_scalar(const polvis_layout *lay, const polvis__filt *f,
+                                   const polvis_plane *planes, uint32_t i, uint32_t x0, uint32_t y,
+                                   size_t n, double *t)
 {
-    switch (filter) {
-    case POLVIS_FILTER_NONE: return 1u;
-    case POLVIS_FILTER_CIRCULAR_RIGHT:
-    case POLVIS_FILTER_CIRCULAR_LEFT: return 9u;
-    default: return 7u; /* LINEAR, IMAX, IMIN, DIFFUSE, SPECULAR */
+    double b[4][POLVIS__BLOCK];
+    const double(*cb)[POLVIS__BLOCK] = (const double(*)[POLVIS__BLOCK])b;
+    polvis__filter_load(lay, f->filter, planes, i, x0, y, n, b);
+    switch (f->filter) {
+    case POLVIS_FILTER_LINEAR: polvis__transmit_run(POLVIS_FILTER_LINEAR, f, cb, 0, n, t); break;
+    case POLVIS_FILTER_CIRCULAR_RIGHT: polvis__transmit_run(POLVIS_FILTER_CIRCULAR_RIGHT, f, cb, 0, n, t); break;
+    case POLVIS_FILTER_CIRCULAR_LEFT: polvis__transmit_run(POLVIS_FILTER_CIRCULAR_LEFT, f, cb, 0, n, t); break;
+    case POLVIS_FILTER_IMAX: polvis__transmit_run(POLVIS_FILTER_IMAX, f, cb, 0, n, t); break;
+    case POLVIS_FILTER_IMIN:
+    case POLVIS_FILTER_DIFFUSE: polvis__transmit_run(POLVIS_FILTER_IMIN, f, cb, 0, n, t); break;
+    case POLVIS_FILTER_SPECULAR: polvis__transmit_run(POLVIS_FILTER_SPECULAR, f, cb, 0, n, t); break;
+    default: polvis__transmit_run(POLVIS_FILTER_NONE, f, cb, 0, n, t); break;
     }
 }
 
-/* The filtered intensity of channel i (16.1-16.3, 23.1) of the n <= POLVIS__BLOCK pixels of row y from
- * column x0 into t: the components read with the handedness sign (spec 2.5), an absent one 0; each
- * pixel's operations those of polvis__transmit, in its order. */
-static void polvis__channel_block(const polvis_layout *lay, const polvis__filt *f,
+/* The filtered intensity of channel i of n <= POLVIS__BLOCK pixels of row y from column x0 into t, with
+ * the kernel form isa (polvis_simd.h): the components read with the handedness sign (spec 2.5), an
+ * absent one 0; each pixel's operations those of polvis__transmit_of, in its order. */
+static void polvis__channel_block(int isa, const polvis_layout *lay, const polvis__filt *f,
                                   const polvis_plane *planes, uint32_t i, uint32_t x0, uint32_t y,
                                   size_t n, double *t)
 {
-    double comp[4][POLVIS__BLOCK];
-    const unsigned need = polvis__needs(f->filter);
-    size_t p;
-    uint32_t k;
-    for (k = 0; k < 4; k++) {
-        const int32_t idx = lay->index[(size_t)k * lay->n + i];
-        if ((need & (1u << k)) == 0u)
-            continue;
-        if (idx < 0) {
-            for (p = 0; p < n; p++)
-                comp[k][p] = 0.0;
-        } else {
-            polvis__load(&planes[idx], x0, y, n, comp[k]);
-        }
+#if POLVIS__HAVE_X86 && defined(__SSE2__)
+    if (isa == POLVIS__ISA_AVX2) {
+        polvis__filter_channel_avx2(lay, f, planes, i, x0, y, n, t);
+        return;
     }
-    if ((need & 8u) != 0u && lay->handedness < 0 && lay->index[(size_t)3 * lay->n + i] >= 0)
-        for (p = 0; p < n; p++)
-            comp[3][p] = -comp[3][p];
-    for (p = 0; p < n; p++)
-        t[p] = polvis__transmit(f, comp[0][p], need & 2u ? comp[1][p] : 0.0, need & 2u ? comp[2][p] : 0.0,
-                                need & 8u ? comp[3][p] : 0.0);
+    if (isa == POLVIS__ISA_SSE2) {
+        polvis__filter_channel_sse2(lay, f, planes, i, x0, y, n, t);
+        return;
+    }
+#endif
+    (void)isa;
+    polvis__channel_scalar(lay, f, planes, i, x0, y, n, t);
 }
 
 /* Codes of n pixels of linear RGB v (f->k * v, clamp01 inside the encoder, spec 11.1) into out, with
  * the kernel form of the batch calls (polvis_simd.h). */
-static void polvis__filter_encode(const polvis__filt *f, double v[3][POLVIS__BLOCK], size_t n, uint8_t *out)
+static void polvis__filter_encode(int isa, const polvis__filt *f, double v[3][POLVIS__BLOCK], size_t n,
+                                  uint8_t *out)
 {
-    polvis__encode_block_isa(polvis__isa(), f->k, v, n, out);
+    polvis__encode_block_isa(isa, f->k, v, n, out);
 }
 
 /* (16.6) the spectral colour of n pixels of row y from x0 (ysum != 0: a channel lies in 360..830 nm).
- * Zero weights are omitted (spec 4.5); the sums run over the channels in order. */
-static void polvis__spectral_block(const polvis_layout *lay, const polvis__filt *f,
+ * Zero weights are omitted (spec 4.5); the sums run over the channels in order (a sum without a term
+ * is 0). */
+static void polvis__spectral_block(int isa, const polvis_layout *lay, const polvis__filt *f,
                                    const polvis_plane *planes, double ysum, uint32_t x0, uint32_t y,
                                    size_t n, uint8_t *out)
 {
@@ -204,9 +187,6 @@ static void polvis__spectral_block(const polvis_layout *lay, const polvis__filt 
     uint32_t i;
     size_t p;
     int m;
-    for (m = 0; m < 3; m++)
-        for (p = 0; p < n; p++)
-            xyz[m][p] = 0.0;
     for (i = 0; i < lay->n; i++) {
         const double l = lay->lambda_nm[i], d = polvis__delta(lay, i);
         double w[3];
@@ -215,15 +195,25 @@ static void polvis__spectral_block(const polvis_layout *lay, const polvis__filt 
         w[2] = polvis__cie_zbar(l) * d;
         if (w[0] == 0.0 && w[1] == 0.0 && w[2] == 0.0)
             continue;
-        polvis__channel_block(lay, f, planes, i, x0, y, n, t);
+        polvis__channel_block(isa, lay, f, planes, i, x0, y, n, t);
         for (m = 0; m < 3; m++) {
-            if (w[m] == 0.0)
+            const double wm = w[m];
+            double *a = xyz[m];
+            if (wm == 0.0)
                 continue;
-            for (p = 0; p < n; p++)
-                xyz[m][p] = started[m] ? xyz[m][p] + w[m] * t[p] : w[m] * t[p];
+            if (started[m])
+                for (p = 0; p < n; p++)
+                    a[p] = a[p] + wm * t[p];
+            else
+                for (p = 0; p < n; p++)
+                    a[p] = wm * t[p];
             started[m] = 1;
         }
     }
+    for (m = 0; m < 3; m++)
+        if (!started[m])
+            for (p = 0; p < n; p++)
+                xyz[m][p] = 0.0;
     for (p = 0; p < n; p++) {
         for (m = 0; m < 3; m++)
             xyz[m][p] = xyz[m][p] / ysum;
@@ -231,49 +221,49 @@ static void polvis__spectral_block(const polvis_layout *lay, const polvis__filt 
             v[m][p] = (polvis__xyz_rgb[m][0] * xyz[0][p] + polvis__xyz_rgb[m][1] * xyz[1][p])
                       + polvis__xyz_rgb[m][2] * xyz[2][p];
     }
-    polvis__filter_encode(f, v, n, out);
+    polvis__filter_encode(isa, f, v, n, out);
 }
 
-/* (16.4) n pixels of row y from x0 of any other layout: RGB per channel, XYZ through the matrix of
- * (16.5), else the grey sum of c_i * I_i over the non-zero c_i, left to right (16.4c; spec 4.5 "Zero
- * weights"), over sum c. */
-static void polvis__display_block(const polvis_layout *lay, const polvis__filt *f,
+/* (16.4) n pixels of row y from x0 of any other layout: RGB per channel (straight into the encoder's
+ * input), XYZ through the matrix of (16.5), else the grey sum of c_i * I_i over the non-zero c_i, left
+ * to right (16.4c; spec 4.5 "Zero weights"; no term: 0), over sum c. */
+static void polvis__display_block(int isa, const polvis_layout *lay, const polvis__filt *f,
                                   const polvis_plane *planes, uint32_t x0, uint32_t y, size_t n,
                                   uint8_t *out)
 {
-    const int colour = lay->kind == POLVIS_LAYOUT_RGB || lay->kind == POLVIS_LAYOUT_XYZ;
-    double ich[3][POLVIS__BLOCK], v[3][POLVIS__BLOCK], t[POLVIS__BLOCK], gsum[POLVIS__BLOCK];
+    double ich[3][POLVIS__BLOCK], v[3][POLVIS__BLOCK], t[POLVIS__BLOCK];
     int first = 1;
     uint32_t i;
     size_t p;
     int m;
-    for (p = 0; p < n; p++)
-        gsum[p] = 0.0;
-    for (i = 0; i < lay->n; i++) {
-        if (!colour && lay->c[i] == 0.0)
+    if (lay->kind == POLVIS_LAYOUT_RGB || lay->kind == POLVIS_LAYOUT_XYZ) { /* n = 3 channels */
+        double(*dst)[POLVIS__BLOCK] = lay->kind == POLVIS_LAYOUT_RGB ? v : ich;
+        for (i = 0; i < 3; i++)
+            polvis__channel_block(isa, lay, f, planes, i, x0, y, n, dst[i]);
+        if (lay->kind == POLVIS_LAYOUT_XYZ)
+            for (p = 0; p < n; p++)
+                for (m = 0; m < 3; m++)
+                    v[m][p] = (polvis__xyz_rgb[m][0] * ich[0][p] + polvis__xyz_rgb[m][1] * ich[1][p])
+                              + polvis__xyz_rgb[m][2] * ich[2][p];
+        polvis__filter_encode(isa, f, v, n, out);
+        return;
+    }
+    for (i = 0; i < lay->n; i++) { /* the grey sum, in v[0] */
+        const double ci = lay->c[i];
+        if (ci == 0.0)
             continue;
-        polvis__channel_block(lay, f, planes, i, x0, y, n, colour ? ich[i] : t); /* RGB, XYZ: n = 3 */
-        if (colour)
-            continue;
-        for (p = 0; p < n; p++) {
-            const double term = lay->c[i] * t[p];
-            gsum[p] = first ? term : gsum[p] + term;
-        }
+        polvis__channel_block(isa, lay, f, planes, i, x0, y, n, t);
+        if (first)
+            for (p = 0; p < n; p++)
+                v[0][p] = ci * t[p];
+        else
+            for (p = 0; p < n; p++)
+                v[0][p] = v[0][p] + ci * t[p];
         first = 0;
     }
-    for (p = 0; p < n; p++) {
-        if (lay->kind == POLVIS_LAYOUT_RGB) {
-            for (m = 0; m < 3; m++)
-                v[m][p] = ich[m][p];
-        } else if (lay->kind == POLVIS_LAYOUT_XYZ) {
-            for (m = 0; m < 3; m++)
-                v[m][p] = (polvis__xyz_rgb[m][0] * ich[0][p] + polvis__xyz_rgb[m][1] * ich[1][p])
-                          + polvis__xyz_rgb[m][2] * ich[2][p];
-        } else {
-            v[0][p] = v[1][p] = v[2][p] = gsum[p] / lay->c_sum;
-        }
-    }
-    polvis__filter_encode(f, v, n, out);
+    for (p = 0; p < n; p++)
+        v[0][p] = v[1][p] = v[2][p] = (first ? 0.0 : v[0][p]) / lay->c_sum;
+    polvis__filter_encode(isa, f, v, n, out);
 }
 
 /* Rows are done in blocks of POLVIS__BLOCK pixels, each sample read once (polvis_reduce.h's loader). */
@@ -285,11 +275,13 @@ polvis_result polvis_filter_render(const polvis_layout *lay, const polvis_filter
     polvis_result rc;
     double ysum = 0.0;
     uint32_t x, y, i;
+    int isa;
     if (params == NULL || !polvis__filter_args_ok(lay, planes, plane_count, width, rows, rgb8, rgb_stride))
         return POLVIS_ERR_INVALID_ARGUMENT;
     rc = polvis__filter_get(params, &f);
     if (rc != POLVIS_OK)
         return rc;
+    isa = polvis__isa();
     if (lay->kind == POLVIS_LAYOUT_SPECTRAL) /* (16.6), unless no channel lies in 360..830 nm (16.4) */
         for (i = 0; i < lay->n; i++)
             ysum += polvis_cie_ybar(lay->lambda_nm[i]) * polvis__delta(lay, i);
@@ -298,9 +290,9 @@ polvis_result polvis_filter_render(const polvis_layout *lay, const polvis_filter
         for (x = 0; x < width; x += POLVIS__BLOCK) {
             const size_t n = width - x < POLVIS__BLOCK ? width - x : POLVIS__BLOCK;
             if (lay->kind == POLVIS_LAYOUT_SPECTRAL && ysum != 0.0)
-                polvis__spectral_block(lay, &f, planes, ysum, x, y, n, out + (size_t)3 * x);
+                polvis__spectral_block(isa, lay, &f, planes, ysum, x, y, n, out + (size_t)3 * x);
             else
-                polvis__display_block(lay, &f, planes, x, y, n, out + (size_t)3 * x);
+                polvis__display_block(isa, lay, &f, planes, x, y, n, out + (size_t)3 * x);
         }
     }
     return POLVIS_OK;

@@ -1,5 +1,6 @@
 /* polvis_kern_sse2.c - the per-block kernels with SSE2, 2 pixels per vector (polvis_simd.h). The
- * source of the kernels is polvis_kern.h; this file maps its vector operations onto SSE2.
+ * source of the kernels is polvis_kern.h and, for the filter images, polvis_filtkern.h; this file maps
+ * their vector operations onto SSE2.
  *
  * SPDX-License-Identifier: MIT
  */
@@ -39,6 +40,7 @@ typedef __m128i kvi;
 #define k_i_storeu(p, a) _mm_storeu_si128((__m128i *)(void *)(p), a)
 
 #include "polvis_kern.h"
+#include "polvis_filtkern.h"
 
 #else
 typedef int polvis__kern_sse2_unused; /* ISO C: a translation unit is not empty */

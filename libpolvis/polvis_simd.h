@@ -7,12 +7,13 @@
  *   SSE2    polvis_kern_sse2.c: 2 pixels per vector (baseline on x86-64);
  *   AVX2    polvis_kern_avx2.c (compiled with -mavx2): 4 pixels per vector, chosen at run time
  *           when the CPU and the OS support AVX2 (__builtin_cpu_supports).
- * Both vector forms are one source, polvis_kern.h, included with the vector width as a macro. They
- * evaluate every IEEE binary64 operation of the scalar form, with the same operands in the same order
- * (no fused multiply-add: -ffp-contract=off, and -mavx2 does not enable FMA), so each lane is the
- * scalar result bit for bit. Only sqrt, +, -, *, / and compares are vectorised (all correctly rounded
- * or exact); pow (the encoder's rare slow path) stays a scalar libm call. tests/unit/test_simd_shade.c
- * and test_simd_reduce.c check each form against the scalar one over millions of random and edge-case pixels.
+ * Both vector forms are one source, polvis_kern.h (and polvis_filtkern.h for the filter images), included
+ * with the vector width as a macro. They evaluate every IEEE binary64 operation of the scalar form, with
+ * the same operands in the same order (no fused multiply-add: -ffp-contract=off, and -mavx2 does not
+ * enable FMA), so each lane is the scalar result bit for bit. Only sqrt, +, -, *, / and compares are
+ * vectorised (all correctly rounded or exact); pow (the encoder's rare slow path) stays a scalar libm
+ * call. tests/unit/test_simd_shade.c and test_simd_reduce.c check each form against the scalar one over
+ * millions of random and edge-case pixels.
  * The camera kernel (polvis_camkern.h, polvis_mosaic.h) takes the same choice, through polvis__isa().
  *
  * SPDX-License-Identifier: MIT
