@@ -125,8 +125,8 @@ static double polvis__delta(const polvis_layout *lay, uint32_t i)
     return (l[i + 1] - l[i - 1]) / 2.0;
 }
 
-/* The scalar form of the filtered intensity of channel i (16.1-16.3, 23.1) of n <= POLVIS__BLOCK pixels of
- * row y from x0 into t: polvis_filtkern.h's load and rule, one loop per formula. */
+/* The scalar form of the filtered intensity of channel i (16.1-16.3, 23.1) of n <= POLVIS__BLOCK pixels
+ * of row y from x0 into t: polvis_filtkern.h's load and rule, one loop per formula. */
 static void polvis__channel_scalar(const polvis_layout *lay, const polvis__filt *f,
                                    const polvis_plane *planes, uint32_t i, uint32_t x0, uint32_t y,
                                    size_t n, double *t)
@@ -134,10 +134,14 @@ static void polvis__channel_scalar(const polvis_layout *lay, const polvis__filt 
     double b[4][POLVIS__BLOCK];
     const double(*cb)[POLVIS__BLOCK] = (const double(*)[POLVIS__BLOCK])b;
     polvis__filter_load(lay, f->filter, planes, i, x0, y, n, b);
-    switch (f->filter) {
+    switch (f->filter) { /* a constant filter each: no test per pixel */
     case POLVIS_FILTER_LINEAR: polvis__transmit_run(POLVIS_FILTER_LINEAR, f, cb, 0, n, t); break;
-    case POLVIS_FILTER_CIRCULAR_RIGHT: polvis__transmit_run(POLVIS_FILTER_CIRCULAR_RIGHT, f, cb, 0, n, t); break;
-    case POLVIS_FILTER_CIRCULAR_LEFT: polvis__transmit_run(POLVIS_FILTER_CIRCULAR_LEFT, f, cb, 0, n, t); break;
+    case POLVIS_FILTER_CIRCULAR_RIGHT:
+        polvis__transmit_run(POLVIS_FILTER_CIRCULAR_RIGHT, f, cb, 0, n, t);
+        break;
+    case POLVIS_FILTER_CIRCULAR_LEFT:
+        polvis__transmit_run(POLVIS_FILTER_CIRCULAR_LEFT, f, cb, 0, n, t);
+        break;
     case POLVIS_FILTER_IMAX: polvis__transmit_run(POLVIS_FILTER_IMAX, f, cb, 0, n, t); break;
     case POLVIS_FILTER_IMIN:
     case POLVIS_FILTER_DIFFUSE: polvis__transmit_run(POLVIS_FILTER_IMIN, f, cb, 0, n, t); break;

@@ -49,7 +49,8 @@ static uint16_t fr_half_bits(void)
     const uint64_t r = unit_next();
     if (r % 8u == 0u)
         return (uint16_t)(r >> 16);
-    return (uint16_t)(((r >> 8) & 1u) << 15 | (uint16_t)(9u + (r >> 9) % 8u) << 10 | (uint16_t)((r >> 20) & 1023u));
+    return (uint16_t)(((r >> 8) & 1u) << 15 | (uint16_t)(9u + (r >> 9) % 8u) << 10
+                      | (uint16_t)((r >> 20) & 1023u));
 }
 
 /* count planes of width w and FR_H rows: each of a random type (half, float, double), x stride one to
@@ -348,8 +349,8 @@ static void spectral_layouts_equal_the_rule(void **state_)
 /* ---- The vector kernels' intensities, bit for bit --------------------------------------------------- */
 
 #if POLVIS__HAVE_X86
-/* The filter as the kernels take it, from the public call alone: c2 = 2 I(0, 1, 0, 0) and s2 = 2 I(0, 0, 1, 0)
- * are exact ((0 + c2 + 0) * 0.5 has no rounding). */
+/* The filter as the kernels take it, from the public call alone: c2 = 2 I(0, 1, 0, 0) and
+ * s2 = 2 I(0, 0, 1, 0) are exact ((0 + c2 + 0) * 0.5 has no rounding). */
 static polvis__filt fr_filt(const polvis_filter_params *fp)
 {
     static const double e1[4] = { 0.0, 1.0, 0.0, 0.0 }, e2[4] = { 0.0, 0.0, 1.0, 0.0 };
@@ -401,9 +402,10 @@ static void fr_kernel_case(const char *const *names, size_t count, int isa)
                         for (p = 0; p < n; p++) {
                             const double want = fr_intensity(lay, &img, &fp, i, x0 + p, y);
                             if (!(isnan(want) && isnan(t[p])) && memcmp(&want, &t[p], sizeof want) != 0)
-                                fail_msg("%s: %s (%s-handed) filter %u at %g, channel %u, pixel %u of row %u: "
-                                         "%a, rule %a", polvis__isa_name(isa), names[0], hand ? "left" : "right",
-                                         fp.filter, fp.angle_deg, i, x0 + p, y, t[p], want);
+                                fail_msg("%s: %s (%s-handed) filter %u at %g, channel %u, pixel %u of row "
+                                         "%u: %a, rule %a", polvis__isa_name(isa), names[0],
+                                         hand ? "left" : "right", fp.filter, fp.angle_deg, i, x0 + p, y,
+                                         t[p], want);
                         }
                     }
         }
