@@ -14,8 +14,11 @@ floor: $(FLOOR_DECODE) $(FLOOR_ENCODE) ## build the decode-only and encode-only 
 # Header dependencies as in the top Makefile: -MMD writes build/polvis-floor-*.d, included below.
 -include $(wildcard $(FLOOR_DECODE).d $(FLOOR_ENCODE).d)
 
-$(FLOOR_DECODE): bench/floor/floor_decode.c $(FLOOR_DECODE).d $(DEPS_STAMP)
-	$(CC) $(TOOL_FLAGS) $(EXR_CFLAGS) $(DEP_FLAGS) -pthread $(CFLAGS) $(MOREFLAGS) $(LDFLAGS) -o $@ $< $(EXR_LIBS) -lpthread -lm
+# The direct decompression is the reader's own, tools/exr/tool_exr_direct.c of the tools' library (the
+# linker takes that object alone: it needs only OpenEXRCore).
+$(FLOOR_DECODE): bench/floor/floor_decode.c $(FLOOR_DECODE).d $(TOOLS_LIB) $(DEPS_STAMP)
+	$(CC) $(TOOL_FLAGS) -Itools/exr $(EXR_CFLAGS) $(DEP_FLAGS) -pthread $(CFLAGS) $(MOREFLAGS) $(LDFLAGS) -o $@ $< \
+	    $(TOOLS_LIB) $(EXR_LIBS) -lpthread -lm
 
 # The PNG writer is polvis-c's own, the room tools/png of the tools' library ($(TOOLS_LIB), tools/tools.mk).
 $(FLOOR_ENCODE): bench/floor/floor_encode.c $(FLOOR_ENCODE).d $(TOOLS_LIB) $(DEPS_STAMP)

@@ -6,11 +6,12 @@
  * polvis-c's reader does (exr_decoding_initialize for a thread's first chunk, exr_decoding_update for the
  * next ones, so that OpenEXRCore's buffers are reused; choose_default_routines / run, samples unpacked
  * in their stored type into a band buffer; a compressed scan-line chunk whose channels are all sampled
- * 1 1 is decompressed straight into the band buffer and not unpacked, as tools/exr/tool_exr_bands.c
- * does on a little-endian machine for any compression but NONE, B44 and B44A), on N threads that take
- * chunks in order, and throws the pixels away. --skip leaves channels unpacked (polvis-c does not unpack the channels it does not need, e.g.
- * R,G,B,A of a Mitsuba render; the chunk is decompressed whole either way). Linked against the same
- * OpenEXRCore as polvis-c (third_party/openexr.mk).
+ * 1 1 is decompressed straight into the band buffer and not unpacked, by the reader's own
+ * tools/exr/tool_exr_direct.c: on a little-endian machine for any compression but NONE, B44 and B44A),
+ * on N threads that take chunks in order, and throws the pixels away. --skip leaves channels unpacked
+ * (polvis-c does not unpack the channels it does not need, e.g. R,G,B,A of a Mitsuba render; the chunk
+ * is decompressed whole either way). Linked against the same OpenEXRCore as polvis-c
+ * (third_party/openexr.mk) and that one file of the tools' library.
  *
  * Prints one line per file on stdout:
  *   floor-decode: FILE WxH, C channels (U unpacked), K chunks, -jN: S s
@@ -18,6 +19,8 @@
  * the tests beyond the exit status. Exit 0; 1 usage error; 2 a file that cannot be read or decoded.
  */
 #include <openexr.h>
+
+#include "tool_exr_direct.h"
 
 #include <pthread.h>
 #include <stdint.h>
@@ -74,38 +77,17 @@ static void fail(job *j, const char *what, int idx, exr_result_t rv)
     pthread_mutex_unlock(&j->lock);
 }
 
-/* Runs pipeline d with its decompressor writing into buf (OpenEXRCore's unpacked lines) instead of its
- * own unpacked buffer, nothing unpacked (tool_exr_bands.c's run_into). */
-static exr_result_t run_into(exr_const_context_t ctx, int part, exr_decode_pipeline_t *d, void *buf, size_t size)
-{
-    void *own = d->unpacked_buffer;
-    size_t own_size = d->unpacked_alloc_size;
-    exr_result_t rv;
-    d->unpacked_buffer = buf;
-    d->unpacked_alloc_size = size;
-    d->unpack_and_convert_fn = NULL;
-    rv = exr_decoding_run(ctx, part, d);
-    d->unpacked_buffer = own;
-    d->unpacked_alloc_size = own_size;
-    return rv;
-}
-
-/* Whether the part's compressed scan-line chunks are decompressed straight into the band buffer (the
- * condition of tool_exr_bands.c's can_direct). */
+/* Whether the part's compressed scan-line chunks are decompressed straight into the band buffer, as
+ * polvis-c's reader does (tools/exr/tool_exr_direct.h). */
 static int can_direct(exr_const_context_t ctx, int part, int tiled, const exr_attr_chlist_t *chl)
 {
-    const uint16_t one = 1;
-    unsigned char lsb;
     exr_compression_t comp;
-    int i;
-    memcpy(&lsb, &one, 1);
-    if (tiled || !lsb || exr_get_compression(ctx, part, &comp) != EXR_ERR_SUCCESS || comp == EXR_COMPRESSION_NONE ||
-        comp == EXR_COMPRESSION_B44 || comp == EXR_COMPRESSION_B44A)
+    int i, subsampled = 0;
+    if (exr_get_compression(ctx, part, &comp) != EXR_ERR_SUCCESS)
         return 0;
     for (i = 0; i < chl->num_channels; i++)
-        if (chl->entries[i].x_sampling != 1 || chl->entries[i].y_sampling != 1)
-            return 0;
-    return 1;
+        subsampled |= chl->entries[i].x_sampling != 1 || chl->entries[i].y_sampling != 1;
+    return tool_exr_direct_ok(tiled, comp, subsampled);
 }
 
 static void *worker(void *arg)
@@ -168,7 +150,7 @@ static void *worker(void *arg)
         }
         rv = exr_decoding_choose_default_routines(j->ctx, j->part, &d);
         if (rv == EXR_ERR_SUCCESS)
-            rv = direct ? run_into(j->ctx, j->part, &d, buf, need) : exr_decoding_run(j->ctx, j->part, &d);
+            rv = direct ? tool_exr_run_into(j->ctx, j->part, &d, buf, need) : exr_decoding_run(j->ctx, j->part, &d);
         if (rv != EXR_ERR_SUCCESS) {
             fail(j, "decoding", idx, rv);
             break;

@@ -5,6 +5,7 @@
  * OpenEXRCore's packed, unpacked and scratch buffers are allocated once, not per chunk. */
 #include "tool_exr.h"
 #include "tool_exr_private.h"
+#include "tool_exr_direct.h"
 
 #include "tool_msg.h"
 #include "tool_status.h"
@@ -214,23 +215,6 @@ static int decode_raw_chunk(const exr_reader *r, const exr_chunk_info_t *ci, int
     return 0;
 }
 
-/* Runs a pipeline whose decompressor writes into `buf` (direct: the band's slot) instead of its own
- * unpacked buffer, which is set aside for the run and given back after it (OpenEXRCore keeps a buffer
- * whose recorded size is large enough; it never frees this one). */
-static exr_result_t run_into(exr_const_context_t ctx, int part, exr_decode_pipeline_t *d, void *buf, size_t size)
-{
-    void *own = d->unpacked_buffer;
-    size_t own_size = d->unpacked_alloc_size;
-    exr_result_t rv;
-    d->unpacked_buffer = buf;
-    d->unpacked_alloc_size = size;
-    d->unpack_and_convert_fn = NULL; /* the planes point into buf */
-    rv = exr_decoding_run(ctx, part, d);
-    d->unpacked_buffer = own;
-    d->unpacked_alloc_size = own_size;
-    return rv;
-}
-
 /* Runs pipeline d (made: *made; else made here) on one chunk into the band buffer (direct: straight
  * into it in the unpacked layout). */
 static int decode_pipe(const exr_reader *r, const exr_chunk_info_t *ci, exr_decode_pipeline_t *d, int *made,
@@ -269,7 +253,7 @@ static int decode_pipe(const exr_reader *r, const exr_chunk_info_t *ci, exr_deco
     if (rv != EXR_ERR_SUCCESS)
         goto fail;
     if (direct)
-        rv = run_into(r->ctx, r->part, d, buf, (size_t)ci->unpacked_size);
+        rv = tool_exr_run_into(r->ctx, r->part, d, buf, (size_t)ci->unpacked_size);
     else
         rv = exr_decoding_run(r->ctx, r->part, d);
     if (rv == EXR_ERR_OUT_OF_MEMORY) {
@@ -406,21 +390,15 @@ static int exr_decode_band(void *ctxp, uint32_t band, void *bufp, polvis_plane *
  * and a little-endian machine (the unpacked samples are the file's). Sets px_off and px_bytes. */
 static int can_direct(exr_reader *r, const tool_exr_part_info *p)
 {
-    const uint16_t one = 1;
-    unsigned char lsb;
     size_t c;
-    memcpy(&lsb, &one, 1);
-    if (r->tiled || !lsb || p->compression == EXR_COMPRESSION_NONE || p->compression == EXR_COMPRESSION_B44 ||
-        p->compression == EXR_COMPRESSION_B44A)
-        return 0;
+    int subsampled = 0;
     r->px_bytes = 0;
     for (c = 0; c < p->channel_count; c++) {
-        if (p->channels[c].x_sampling != 1 || p->channels[c].y_sampling != 1)
-            return 0;
+        subsampled |= p->channels[c].x_sampling != 1 || p->channels[c].y_sampling != 1;
         r->px_off[c] = r->px_bytes;
         r->px_bytes += (size_t)r->bytes[c];
     }
-    return 1;
+    return tool_exr_direct_ok(r->tiled, p->compression, subsampled);
 }
 
 int tool_exr_producer(const tool_exr_file *f, int part, const unsigned char *needed, tool_producer *out,
