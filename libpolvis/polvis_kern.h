@@ -12,8 +12,8 @@
  * Spec sections: 2.3 (samples), 2.5 (handedness), 4.5 and 9.1 (reduction), 5 (R9), 7 (R10), 8 (R11),
  * 9.4, 10 (R12), 11.1 (R13: the AVX2 form polvis__k_encode8, else polvis__encode_rgb); spec 1.1:
  * 17.1 (the component plots S1..S3);
- * spec 1.2: 21.5 (the AoLP modes, with the wheel colour computed per pixel by polvis__soa_wheel, since
- * atan2 stays a scalar libm call), 22 (palettes) and 24.2 (the noise floor).
+ * spec 1.2: 21.5 (the AoLP modes, with the wheel colours of the block computed first, polvis_wheelkern.h),
+ * 22 (palettes) and 24.2 (the noise floor).
  *
  * SPDX-License-Identifier: MIT
  */

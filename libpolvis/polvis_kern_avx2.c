@@ -43,6 +43,7 @@ typedef __m256i kvi;
 
 #include "polvis_kern.h"
 #include "polvis_filtkern.h"
+#include "polvis_wheelkern.h"
 #include "polvis_reduce.h"
 
 /* polvis__k_enc_y8 of 8 floats, for the tests (polvis_simd.h). */

@@ -41,6 +41,7 @@ typedef __m128i kvi;
 
 #include "polvis_kern.h"
 #include "polvis_filtkern.h"
+#include "polvis_wheelkern.h"
 
 #else
 typedef int polvis__kern_sse2_unused; /* ISO C: a translation unit is not empty */

@@ -223,17 +223,19 @@ static void polvis__reduce_soa_isa(int isa, const polvis__red *red, const polvis
  * outputs params[j] -> rgb[j] of the same F and C (polvis__same_colour); not for SANITY, which every
  * form shades with the scalar polvis__shade_run (its outputs are flag colours and the grey, mostly 0,
  * which the scalar encoder's shortcuts handle faster than a vector form). An AoLP mode first gets its
- * wheel's colours into soa (once per block and wheel). */
+ * wheel's colours into soa (once per block and wheel, by the form's polvis__soa_wheel). */
 static void polvis__shade_soa(int isa, const polvis_render_params *const *params, size_t m,
                               polvis__soa *soa, size_t n, uint8_t *const *rgb)
 {
-    if (params[0]->mode >= POLVIS_MODE_AOLP)
-        polvis__soa_wheel(soa, params[0]->wheel, n);
 #if POLVIS__HAVE_X86 && defined(__SSE2__)
     if (isa == POLVIS__ISA_AVX2) {
+        if (params[0]->mode >= POLVIS_MODE_AOLP)
+            polvis__soa_wheel_avx2(soa, params[0]->wheel, n);
         polvis__shade_block_avx2(params, m, soa, n, rgb);
         return;
     }
+    if (params[0]->mode >= POLVIS_MODE_AOLP)
+        polvis__soa_wheel_sse2(soa, params[0]->wheel, n);
     polvis__shade_block_sse2(params, m, soa, n, rgb);
 #else
     (void)isa, (void)params, (void)m, (void)soa, (void)n, (void)rgb;
@@ -252,7 +254,7 @@ static int polvis__same_colour(const polvis_render_params *a, const polvis_rende
 
 /* Whether the mode has a vector form: every mode (with either palette and any noise floor) but SANITY,
  * which is scalar in every form (see polvis__shade_soa). The AoLP modes of spec 1.2 (21) take the wheel
- * colour from a scalar pass (atan2 stays a libm call, polvis__soa_wheel) and the rest in vectors. */
+ * colours from the form's polvis__soa_wheel (polvis_wheelkern.h) and the rest in vectors. */
 static int polvis__vector_mode(const polvis_render_params *params)
 {
     return params->mode != POLVIS_MODE_SANITY;

@@ -58,7 +58,9 @@ typedef struct polvis__soa {
 void polvis__soa_load(const double *reduced, size_t n, polvis__soa *soa);
 
 /* Fills soa->w with the colour of wheel `wheel` (checked) of the n pixels loaded (0 after them), unless
- * it holds that wheel already: the outputs of one block that use the same wheel compute it once. */
+ * it holds that wheel already: the outputs of one block that use the same wheel compute it once. The
+ * scalar reference; the vector forms (polvis__soa_wheel_sse2/avx2, polvis_wheelkern.h) give the same
+ * colours without a libm atan2 for almost every pixel. */
 void polvis__soa_wheel(polvis__soa *soa, uint32_t wheel, size_t n);
 
 /* The records polvis__reduce_block would write (n <= POLVIS__BLOCK), straight into soa as
@@ -103,6 +105,12 @@ void polvis__encode_block_avx2(double k, double v[3][POLVIS__BLOCK], size_t n, u
  * POLVIS__ENC_DELTA from an integer, the encoder takes its floor as the code; elsewhere it applies the
  * rule. Sound because it never lies POLVIS__ENC_DELTA - 1e-5 or more from the rule's y (of f). */
 void polvis__enc_y8_avx2(const float f[8], float y[8]);
+/* The vector wheels (polvis_wheelkern.h), and their approximation of atan2 of 2 (sse2) or 4 (avx2)
+ * lanes for the tests: at[l], with ok[l] != 0 where it is within 3.4e-11 of the exact angle. */
+void polvis__soa_wheel_sse2(polvis__soa *soa, uint32_t wheel, size_t n);
+void polvis__soa_wheel_avx2(polvis__soa *soa, uint32_t wheel, size_t n);
+void polvis__wheel_atan2_sse2(const double *y, const double *x, double *at, int64_t *ok);
+void polvis__wheel_atan2_avx2(const double *y, const double *x, double *at, int64_t *ok);
 #define POLVIS__ENC_DELTA 0x1p-10f
 #else
 #define POLVIS__HAVE_X86 0

@@ -26,9 +26,8 @@ static double polvis__wheel_t(double s1, double s2)
 }
 
 /* (21.2): the code triple (R, G, B) of hue step h = trunc(t * 179), 0..178. */
-static void polvis__hsv_code(double t, unsigned code[3])
+static void polvis__hsv_code(unsigned h, unsigned code[3])
 {
-    const unsigned h = (unsigned)(t * 179.0); /* t * 179 < 179: truncation toward zero */
     const unsigned s = h / 30u, m = h - 30u * s;
     const unsigned up = (17u * m + 1u) / 2u, down = 255u - (17u * m) / 2u;
     static const unsigned char pick[6][3] = { /* 0: 255, 1: up, 2: down, 3: 0 */
@@ -40,20 +39,28 @@ static void polvis__hsv_code(double t, unsigned code[3])
         code[c] = val[pick[s][c]];
 }
 
-void polvis__wheel_colour(uint32_t wheel, double s1, double s2, double c[3])
+void polvis__wheel_cell(uint32_t wheel, unsigned cell, double c[3])
 {
-    const double t = polvis__wheel_t(s1, s2);
     int k;
     if (wheel == POLVIS_WHEEL_HSV) {
         unsigned code[3];
-        polvis__hsv_code(t, code);
+        polvis__hsv_code(cell, code);
         for (k = 0; k < 3; k++)
             c[k] = polvis__wheel_hsv_lin[code[k]]; /* (21.4) of code / 255 */
-    } else { /* (21.3): the nearest entry; t * 256 is exact, + 0.5 rounds once, 256 wraps to entry 0 */
-        const double *e = polvis__wheel_cbc1_lin[(size_t)(t * 256.0 + 0.5) & 255u];
+    } else {
+        const double *e = polvis__wheel_cbc1_lin[cell];
         for (k = 0; k < 3; k++)
             c[k] = e[k]; /* (21.4) of the entry */
     }
+}
+
+void polvis__wheel_colour(uint32_t wheel, double s1, double s2, double c[3])
+{
+    const double t = polvis__wheel_t(s1, s2);
+    if (wheel == POLVIS_WHEEL_HSV) /* (21.2): t * 179 < 179, truncation toward zero */
+        polvis__wheel_cell(wheel, (unsigned)(t * 179.0), c);
+    else /* (21.3): the nearest entry; t * 256 is exact, + 0.5 rounds once, 256 wraps to entry 0 */
+        polvis__wheel_cell(wheel, (unsigned)(size_t)(t * 256.0 + 0.5) & 255u, c);
 }
 
 polvis_result polvis_wheel_code(polvis_wheel wheel, double s1, double s2, uint8_t code[3])
