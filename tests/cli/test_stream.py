@@ -34,3 +34,25 @@ def t_det(c):
         c.pv_ok("--mode", mode, "-j", "2", exr, "-o", b)
         check(same_png(a, b), "%s: -j 1 and -j 2 differ" % mode)
         expect_image(read_png(a), w, h, fn, "half", mode)
+
+
+@test("all-threads-same-bytes")
+def t_all_threads(c):
+    """--all at -j1, -j2 and -j3 writes the same bytes into every file (zlib level 6 is deterministic): the
+    scheduler runs many sinks (one per group of plots) over bands of 16 rows, the oldest band's sinks
+    first (tool_stream.c), each sink's bands in order whatever thread runs them."""
+    w, h = 96, 150  # ZIP: bands of 16 rows, the last one short
+    fn = lambda x, y: (1.0 + 0.01 * x, math.sin(0.1 * x + 0.05 * y) * 0.6, math.cos(0.07 * y) * 0.5, 0.3 * math.sin(0.2 * x))  # noqa: E731
+    exr = c.exr("allj", [{"w": w, "h": h, "compression": "zip", "channels": mono_channels(w, h, fn, "float")}])
+    d = c.newdir("allj")
+    outs = {}
+    for j in ("1", "2", "3", "2"):
+        o = os.path.join(d, "j%s-%d" % (j, len(outs)))
+        c.pv_ok("-q", "--all", "--png-level", "6", "-j", j, exr, "-o", o + "/")
+        outs[o] = {n: open(os.path.join(o, n), "rb").read() for n in sorted(os.listdir(o))}
+    runs = list(outs.values())
+    check(len(runs[0]) == 47, "--all wrote %d files, want 47" % len(runs[0]))
+    for o, files in list(outs.items())[1:]:
+        check(sorted(files) == sorted(runs[0]), "%s: other file names" % os.path.basename(o))
+        diff = [n for n in files if files[n] != runs[0].get(n)]
+        check(not diff, "%s: %d files differ from -j1 (%s)" % (os.path.basename(o), len(diff), ", ".join(diff[:3])))

@@ -1,10 +1,11 @@
 /* tool_stream.c - the band scheduler of the tools (see tool_stream.h).
  *
  * One mutex and one condition variable guard all scheduling state; the work itself (decode, reduce,
- * shade, PNG rows) runs unlocked. Every thread loops: first it looks for a sink whose next band is ready
- * (consuming frees memory), otherwise it claims the next band to decode if the window has room,
- * otherwise it waits. A band's slot is recycled once every sink has consumed it; its decode buffer too, or
- * (ops->planes_in_work) as soon as its work step is done, from a pool of one per thread.
+ * shade, PNG rows) runs unlocked. Every thread loops: first it looks for a sink whose next band is ready,
+ * the oldest such band first (consuming frees memory and the window's room; engine_pick_sink), otherwise
+ * it claims the next band to decode if the window has room, otherwise it waits. A band's slot is recycled
+ * once every sink has consumed it; its decode buffer too, or (ops->planes_in_work) as soon as its work
+ * step is done, from a pool of one per thread.
  */
 #include "tool_stream.h"
 
@@ -97,6 +98,35 @@ static int engine_can_decode(const stream_engine *e)
            (!e->pool || e->pool_free > 0);
 }
 
+/* Caller holds the lock: the sink to run next, *s: of the sinks not running whose next band is ready, the
+ * one whose band is oldest (the lowest sink first among equals). So a band's sinks are all run before
+ * a later band's: it is released (its slot, the window's room for the next decode) as early as can be,
+ * and the later bands stay as work for a thread that would otherwise wait for a decode. 1 when found,
+ * 0 when none is ready; a band that failed to decode aborts the run (e->abort). */
+static int engine_pick_sink(stream_engine *e, size_t *s)
+{
+    uint32_t best = e->total;
+    size_t k;
+    for (k = 0; k < e->ops->sink_count; k++) {
+        uint32_t b = e->sink_next[k];
+        const stream_slot *sl;
+        if (e->sink_busy[k] || b >= best)
+            continue;
+        sl = &e->slots[b % e->window];
+        if (sl->band != b)
+            continue;
+        if (sl->state == SLOT_FAILED) {
+            engine_fail(e, sl->status, sl->err);
+            return 0;
+        }
+        if (sl->state == SLOT_READY) {
+            best = b;
+            *s = k;
+        }
+    }
+    return best < e->total;
+}
+
 static void *engine_worker(void *arg)
 {
     stream_engine *e = arg;
@@ -106,28 +136,13 @@ static void *engine_worker(void *arg)
 
     pthread_mutex_lock(&e->mu);
     for (;;) {
-        size_t s;
+        size_t s = 0;
         int found = 0;
         if (e->abort)
             break;
         /* 1. a sink whose next band is ready (after a decode that can start now, when decodes come first) */
-        for (s = 0; s < ops->sink_count && !e->abort && !(e->ops->decode_first && engine_can_decode(e)); s++) {
-            uint32_t b = e->sink_next[s];
-            stream_slot *sl;
-            if (e->sink_busy[s] || b >= e->total)
-                continue;
-            sl = &e->slots[b % e->window];
-            if (sl->band != b)
-                continue;
-            if (sl->state == SLOT_FAILED) {
-                engine_fail(e, sl->status, sl->err);
-                break;
-            }
-            if (sl->state == SLOT_READY) {
-                found = 1;
-                break;
-            }
-        }
+        if (!(ops->decode_first && engine_can_decode(e)))
+            found = engine_pick_sink(e, &s);
         if (e->abort)
             break;
         if (found) {
