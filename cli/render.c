@@ -158,7 +158,8 @@ static int plot_begin(const cli_opts *o, const cli_render *R, tool_render_plot *
                            err_size);
 }
 
-/* Pass 2: open every output, reduce once per band, shade every output, stream the PNG rows, commit. */
+/* Pass 2: open every output, reduce once per band, shade every output, stream the PNG rows; each output
+ * is finished (synced, still a temporary file) by its sink after the last band. */
 static int render_pass(const cli_opts *o, cli_render *R)
 {
     char err[512];
@@ -183,7 +184,7 @@ static int render_pass(const cli_opts *o, cli_render *R)
         tool_error(who, "%s", err);
         return st;
     }
-    for (i = 0; i < R->T.n_plots; i++) {
+    for (i = 0; i < R->T.n_plots; i++) { /* a no-op for those finished by their sinks: all but without bands */
         st = tool_plot_finish(&R->T.plots[i].pic, err, sizeof err);
         if (st) {
             tool_error(R->T.plots[i].pic.path ? R->T.plots[i].pic.path : R->src->label, "%s", err);

@@ -2,7 +2,8 @@
  * output, tools/draw/tool_plot.h; libpolvis's shading or filter parameters), the plan of a render (the
  * plots grouped, where the shading runs), its two passes over the bands of a tool_producer (tool_stream.h)
  * and the statistics summed on the way (tool_render_stats.h). The caller plans the plots (kinds,
- * compositions, looks, paths), opens them (tool_plot_begin, with its text chunks) and finishes them.
+ * compositions, looks, paths) and opens them (tool_plot_begin, with its text chunks); pass 2 finishes
+ * them (tool_plot_finish) and the caller publishes them.
  *
  * How a band is shaded depends on how many plots are shaded from it (tool_render_plan):
  *   - few (their RGB rows are smaller than the reduced records): the work step reduces the band in
@@ -70,8 +71,10 @@ int tool_render_plan(tool_render *R);
 int tool_render_params(tool_render *R, char *err, size_t err_size);
 /* Pass 1: the exposure k of spec R8 from Y (bands in row order); 1 when it is undefined. */
 int tool_render_exposure(tool_render *R, unsigned threads, char *err, size_t err_size);
-/* Pass 2: every band reduced once, shaded into every plot (opened by the caller), the statistics summed.
- * 0 or an exit status with err set (a plot whose sink failed has `failed` set). */
+/* Pass 2: every band reduced once, shaded into every plot (opened by the caller), the statistics summed;
+ * each plot's file finished after its last band, on its sink's thread (tool_plot_finish: flushed,
+ * synced, closed, still a temporary file). 0 or an exit status with err set (a plot whose sink or
+ * finish failed has `failed` set). */
 int tool_render_bands(tool_render *R, unsigned threads, char *err, size_t err_size);
 /* The plots (tool_plot_free) and the groups freed. */
 void tool_render_free(tool_render *R);

@@ -2,7 +2,7 @@
  * in flight a slot (reduced records, sanity causes, RGB rows), the work step on the decoding thread
  * (filter images, reduce, shade in sub-bands, the band's statistics) and the sinks in band order (sink 0
  * sums the statistics or, in pass 1, the exposure; sink 1 + g writes group g's plots, shading them first
- * when the sinks shade). */
+ * when the sinks shade, and finishes their files after the last band). */
 #include "tool_render.h"
 
 #include "tool_status.h"
@@ -266,11 +266,28 @@ static int group_sink(tool_render *R, const tool_render_group *g, render_slot *s
     return st;
 }
 
-/* In band order: sink 0 sums the statistics (pass 1: the exposure), sink 1 + g writes group g. */
+/* After group g's last band: its plots' files finished (synced, still temporary), here on the sink's
+ * thread, so that the files' flushes and syncs wait beside the other sinks' work, not one after another
+ * after the stream. */
+static int group_finish(tool_render *R, const tool_render_group *g, char *err, size_t err_size)
+{
+    size_t i;
+    int st = 0;
+    for (i = g->first; i < g->first + g->count && !st; i++) {
+        tool_render_plot *pl = &R->plots[i];
+        st = tool_plot_finish(&pl->pic, err, err_size);
+        pl->failed = st != 0;
+    }
+    return st;
+}
+
+/* In band order: sink 0 sums the statistics (pass 1: the exposure), sink 1 + g writes group g (and
+ * finishes its plots after the last band). */
 static int render_sink(void *user, size_t sink, void *p, const tool_band *b, char *err, size_t err_size)
 {
     tool_render *R = user;
     render_slot *s = p;
+    int st;
 
     if (sink == 0 && R->pass == 1) {
         polvis_result r = polvis_exposure_add(&R->esum, R->layout, b->planes, R->count,
@@ -285,7 +302,10 @@ static int render_sink(void *user, size_t sink, void *p, const tool_band *b, cha
         tool_render_stats_merge(&R->stats, &s->stats);
         return 0;
     }
-    return group_sink(R, &R->groups[sink - 1], s, b, err, err_size);
+    st = group_sink(R, &R->groups[sink - 1], s, b, err, err_size);
+    if (!st && b->y0 + b->rows == R->producer->height)
+        st = group_finish(R, &R->groups[sink - 1], err, err_size);
+    return st;
 }
 
 /* The bands decoded at once in pass 2: one when the plots' rows (3 bytes a pixel each, times a sweep)
