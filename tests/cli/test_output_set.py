@@ -146,11 +146,17 @@ def t_all_sheet_tiles(c):
     # as the sheet is written. Every cell of the sheet (3 columns, 12 rows under a 14-px title and a 4-px
     # gutter, cells as large as the largest tile, a tile centred in its cell, a 14-px caption and a 4-px
     # gutter below) must be the shrink of one of the 36 plots, each plot's once; 601 x 41 pixels: a factor
-    # of 2 with a short last block of rows and of columns.
+    # of 2 with a short last block of rows and of columns; 1201 x 40: a factor of 3, the last block of
+    # rows one row repeated twice (tool_plot.c sums a block's rows in 16-bit column sums first).
+    for w, h in ((601, 41), (1201, 40)):
+        check_sheet_tiles(c, w, h)
+
+
+def check_sheet_tiles(c, w, h):
     gen = os.path.join(c.build, "polvis-bench-gen")
-    d = c.newdir("sheettiles")
+    d = c.newdir("sheettiles%d" % w)
     src = os.path.join(d, "m.exr")
-    rc, _, err = c.run([gen, "mono4", "601", "41", src])
+    rc, _, err = c.run([gen, "mono4", str(w), str(h), src])
     check(rc == 0, "polvis-bench-gen: %s" % err.strip()[:200])
     out = os.path.join(d, "out")
     c.pv_ok("-q", "--all", src, "-o", out + "/")
