@@ -1,5 +1,6 @@
 """test_stream.py - the end-to-end test of the band scheduler (tools/stream): the same image data and
-chunks (checks.same_png) at -j 1 and -j 2 in every mode, run after run, and the right pixels.
+chunks (checks.same_png) at -j 1 and -j 2 in every mode, run after run, and the right pixels; every
+file of --all byte for byte at -j 1, -j 2 and -j 3 (zlib level 6).
 
 Expected values: the codes of expected.py (the spec's worked_examples.py).
 """
