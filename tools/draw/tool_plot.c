@@ -33,56 +33,10 @@ static int plot_emit_body_row(tool_plot *pl, const uint8_t *plot_row, char *err,
 /* The contact sheet tile, built row by row (never a group of full rows in memory): tile row Y is the
  * rounded mean ((sum + n/2) / n, as tool_rgb8_shrink) of the factor x factor blocks of plot rows
  * [Y * factor, (Y + 1) * factor), a short last group padded by repeating its last row. pl->acc holds
- * the per-column sums of the group being built: 3 * tile width uint64, at most 12 KiB. With a factor
- * up to TILE_VSUM_MAX the group's rows are first summed byte column by byte column into 16-bit sums
- * (pl->vsum: 3 * w of them; a loop the compiler vectorises), folded into pl->acc once per group; else
- * each row is summed into pl->acc as it comes. The sums are the same either way. */
-#define TILE_VSUM_MAX 257u /* 257 rows of 255: 65535 */
-
-/* v[i] += r[i] for i < n, in blocks of a fixed length (vectorised at -O2: restrict parameters). */
-static void plot_tile_add_bytes(uint16_t *restrict v, const uint8_t *restrict r, size_t n)
-{
-    enum { BLOCK = 32 };
-    size_t i, k;
-    for (i = 0; i + BLOCK <= n; i += BLOCK)
-        for (k = 0; k < BLOCK; k++)
-            v[i + k] = (uint16_t)(v[i + k] + r[i + k]);
-    for (; i < n; i++)
-        v[i] = (uint16_t)(v[i] + r[i]);
-}
-
-/* `times` copies of row (3 * w bytes) added to the 16-bit column sums. */
-static void plot_tile_vsum_row(tool_plot *pl, const uint8_t *row, uint32_t w, uint32_t times)
-{
-    size_t i, n = (size_t)w * 3;
-    if (times == 1) {
-        plot_tile_add_bytes(pl->vsum, row, n);
-        return;
-    }
-    for (i = 0; i < n; i++)
-        pl->vsum[i] = (uint16_t)(pl->vsum[i] + row[i] * times);
-}
-
-/* The 16-bit column sums of a group folded into the tile columns' sums (pl->acc), and cleared. */
-static void plot_tile_vsum_fold(tool_plot *pl, uint32_t w)
-{
-    const uint16_t *v = pl->vsum;
-    uint64_t *a = pl->acc;
-    uint32_t x0, x;
-    for (x0 = 0; x0 < w; x0 += pl->factor, a += 3) {
-        uint32_t x1 = w - x0 < pl->factor ? w : x0 + pl->factor, s0 = 0, s1 = 0, s2 = 0;
-        for (x = x0; x < x1; x++) { /* at most 257 columns of 65535 each: no overflow */
-            s0 += v[3 * (size_t)x];
-            s1 += v[3 * (size_t)x + 1];
-            s2 += v[3 * (size_t)x + 2];
-        }
-        a[0] += s0;
-        a[1] += s1;
-        a[2] += s2;
-    }
-    memset(pl->vsum, 0, (size_t)w * 3 * sizeof *pl->vsum);
-}
-
+ * the per-column sums of the group being built: 3 * tile width uint64, at most 12 KiB. The rows of a
+ * group that come in one call are summed byte column by byte column first (16-bit sums of a run of
+ * columns on the stack: a loop the compiler vectorises), then into pl->acc once: the same sums. */
+enum { TILE_RUN_PX = 1024, TILE_VSUM_MAX = 257 }; /* the columns of a run; 257 rows of 255: 65535 */
 static void plot_tile_add_row(tool_plot *pl, const uint8_t *row, uint32_t w, uint32_t times)
 {
     uint32_t x0, x;
@@ -100,13 +54,48 @@ static void plot_tile_add_row(tool_plot *pl, const uint8_t *row, uint32_t w, uin
     }
 }
 
-/* A row (`times` copies of it) added to the group's sums. */
-static void plot_tile_sum_row(tool_plot *pl, const uint8_t *row, uint32_t w, uint32_t times)
+/* v[i] += r[i] for i < n, in blocks of a fixed length (vectorised at -O2: restrict parameters). */
+static void plot_tile_add_bytes(uint16_t *restrict v, const uint8_t *restrict r, size_t n)
 {
-    if (pl->vsum)
-        plot_tile_vsum_row(pl, row, w, times);
-    else
-        plot_tile_add_row(pl, row, w, times);
+    enum { BLOCK = 32 };
+    size_t i, k;
+    for (i = 0; i + BLOCK <= n; i += BLOCK)
+        for (k = 0; k < BLOCK; k++)
+            v[i + k] = (uint16_t)(v[i + k] + r[i + k]);
+    for (; i < n; i++)
+        v[i] = (uint16_t)(v[i] + r[i]);
+}
+
+/* n rows (row stride 3 * w) of one group added to its sums: by runs of whole tile columns, each run's
+ * n rows summed column by column into v, then v's tile columns into pl->acc. A factor over
+ * TILE_VSUM_MAX or one row: row by row. */
+static void plot_tile_add_rows(tool_plot *pl, const uint8_t *rows, uint32_t w, uint32_t n)
+{
+    uint16_t v[3 * TILE_RUN_PX];
+    uint32_t f = pl->factor, run = f <= TILE_VSUM_MAX ? TILE_RUN_PX / f * f : 0, x0, x, k;
+    uint64_t *a = pl->acc;
+    if (n == 1 || run == 0) {
+        for (k = 0; k < n; k++)
+            plot_tile_add_row(pl, rows + (size_t)k * w * 3, w, 1);
+        return;
+    }
+    for (x0 = 0; x0 < w; x0 += run) {
+        uint32_t nx = w - x0 < run ? w - x0 : run;
+        memset(v, 0, (size_t)nx * 3 * sizeof *v);
+        for (k = 0; k < n; k++)
+            plot_tile_add_bytes(v, rows + ((size_t)k * w + x0) * 3, (size_t)nx * 3);
+        for (x = 0; x < nx; x += f, a += 3) { /* the tile columns of the run */
+            uint32_t x1 = nx - x < f ? nx : x + f, s0 = 0, s1 = 0, s2 = 0, i;
+            for (i = x; i < x1; i++) { /* at most 257 columns of 65535 each: no overflow */
+                s0 += v[3 * (size_t)i];
+                s1 += v[3 * (size_t)i + 1];
+                s2 += v[3 * (size_t)i + 2];
+            }
+            a[0] += s0;
+            a[1] += s1;
+            a[2] += s2;
+        }
+    }
 }
 
 static int plot_tile_group(tool_plot *pl, const uint8_t *last_row, uint32_t w, char *err, size_t err_size)
@@ -114,9 +103,7 @@ static int plot_tile_group(tool_plot *pl, const uint8_t *last_row, uint32_t w, c
     uint8_t o[3 * TOOL_SHEET_TILE_MAX];
     uint32_t X, ow = pl->acc_w;
     if (pl->group_rows < pl->factor)
-        plot_tile_sum_row(pl, last_row, w, pl->factor - pl->group_rows);
-    if (pl->vsum)
-        plot_tile_vsum_fold(pl, w);
+        plot_tile_add_row(pl, last_row, w, pl->factor - pl->group_rows);
     if (!pl->tile.row) {
         uint32_t th = (uint32_t)(((uint64_t)pl->plot_h + pl->factor - 1) / pl->factor);
         if (ow > TOOL_SHEET_TILE_MAX || tool_tile_begin(&pl->tile, ow, th) != 0) {
@@ -144,7 +131,7 @@ int tool_plot_band(tool_plot *pl, const uint8_t *rgb, const tool_band *b, uint32
 {
     int st;
     {
-        uint32_t r;
+        uint32_t r, n;
         if (!pl->png) {
             /* a tile only: no file */
         } else if (!pl->has_legend && pl->total_w == w && pl->body_h == pl->plot_h) {
@@ -165,11 +152,12 @@ int tool_plot_band(tool_plot *pl, const uint8_t *rgb, const tool_band *b, uint32
             }
         }
         if (pl->want_tile) {
-            for (r = 0; r < b->rows; r++) {
-                plot_tile_sum_row(pl, rgb + (size_t)r * w * 3, w, 1);
-                pl->group_rows++;
+            for (r = 0; r < b->rows; r += n) { /* the rows of the group being built in this band */
+                n = b->rows - r < pl->factor - pl->group_rows ? b->rows - r : pl->factor - pl->group_rows;
+                plot_tile_add_rows(pl, rgb + (size_t)r * w * 3, w, n);
+                pl->group_rows += n;
                 if (pl->group_rows == pl->factor) {
-                    st = plot_tile_group(pl, rgb + (size_t)r * w * 3, w, err, err_size);
+                    st = plot_tile_group(pl, rgb + (size_t)(r + n - 1) * w * 3, w, err, err_size);
                     if (st)
                         return st;
                 }
@@ -201,7 +189,6 @@ void tool_plot_free(tool_plot *pl)
     tool_tile_free(&pl->tile);
     free(pl->rowbuf);
     free(pl->acc);
-    free(pl->vsum);
     free(pl->path);
     memset(pl, 0, sizeof *pl);
 }
@@ -280,9 +267,7 @@ static int plot_alloc_buffers(tool_plot *pl, uint32_t w, uint32_t h, char *err, 
             pl->factor = 1;
         pl->acc_w = (uint32_t)(((uint64_t)w + pl->factor - 1) / pl->factor);
         pl->acc = calloc((size_t)pl->acc_w * 3, sizeof *pl->acc);
-        if (pl->factor > 1 && pl->factor <= TILE_VSUM_MAX)
-            pl->vsum = calloc((size_t)w * 3, sizeof *pl->vsum);
-        if (!pl->acc || (pl->factor > 1 && pl->factor <= TILE_VSUM_MAX && !pl->vsum)) {
+        if (!pl->acc) {
             snprintf(err, err_size, "out of memory");
             return TOOL_EXIT_INTERNAL;
         }
@@ -369,11 +354,9 @@ uint64_t tool_plot_memory(const tool_plot *pl, uint32_t src_w, int legend, int l
         out = tool_sat_add(out, tool_sat_mul(w, 3u * TOOL_LABEL_HEIGHT));
     if (legend)
         out = tool_sat_add(out, LEGEND_MAX_BYTES);
-    if (pl->want_tile) /* the tile (held deflated: at most its raw bytes, and the stream), its column sums, the
-                        * group's 16-bit byte column sums */
-        out = tool_sat_add(out, tool_sat_add((uint64_t)TOOL_SHEET_TILE_MAX * TOOL_SHEET_TILE_MAX * 3u +
-                                                 TOOL_SHEET_TILE_MAX * 24u + TOOL_TILE_STATE_BYTES,
-                                             tool_sat_mul(w, 6u)));
+    if (pl->want_tile) /* the tile (held deflated: at most its raw bytes, and the stream), its column sums */
+        out = tool_sat_add(out, (uint64_t)TOOL_SHEET_TILE_MAX * TOOL_SHEET_TILE_MAX * 3u + TOOL_SHEET_TILE_MAX * 24u +
+                                    TOOL_TILE_STATE_BYTES);
     *png_w = w;
     return out;
 }

@@ -39,7 +39,6 @@ typedef struct tool_plot {
     /* contact sheet tile, accumulated row by row while streaming (memory: O(tile), not O(w * factor)) */
     uint32_t factor;
     uint64_t *acc;           /* per-column sums of the tile row being built (3 * acc_w) */
-    uint16_t *vsum;          /* 1 < factor <= 257: the group's byte column sums (3 * plot_w), else NULL */
     uint32_t acc_w;          /* the tile's width: ceil(w / factor) <= TOOL_SHEET_TILE_MAX */
     uint32_t group_rows;     /* plot rows summed into acc so far (< factor) */
     tool_tile tile;          /* held deflated (tool_tile.h) */
