@@ -96,6 +96,8 @@ def header(a, m, version):
 
 def e2e_table(e2e):
     L = ["", "## End to end against the floor (decode-only + encode-only, same thread count)", "",
+         "The Mitsuba layout's floor decode, `--mode dop` and `--all` (the rows the targets compare) are the "
+         "least of 3 interleaved rounds; every other row is one run.", "",
          "| input | -j | action | polvis-c s | CPU s | system s | page faults (minor/major) | peak RSS MiB | floor decode s (RSS MiB) "
          "| floor encode s | ratio to floor |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     worst = 0.0

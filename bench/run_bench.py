@@ -121,26 +121,39 @@ def machine():
             "load": " ".join("%.2f" % x for x in os.getloadavg())}
 
 
+E2E_REPS = 3  # rounds of the Mitsuba layout's floor decode, dop and --all: the targets' rows
+
+
 def measure_e2e(B, images):
-    """Each image at -j1 and -j2: the decode floor, --mode dop, its encode floor, --all and its encode floor."""
+    """Each image at -j1 and -j2: the decode floor, --mode dop, its encode floor, --all and its encode floor.
+    The Mitsuba layout, whose rows the targets of issue 23 compare, runs the decode floor, dop and --all
+    E2E_REPS times in interleaved rounds and keeps the least time of each (this VM's speed drifts by tens
+    of per cent within minutes; the least of a few runs is the steadiest figure of each program)."""
     e2e = []  # (image, j, action, Run, floor decode s, floor encode s, floor decode RSS MiB)
     for label, path, kind in images:
         name = os.path.basename(path)
         skip = ["--skip", "R,G,B,A"] if kind == "mitsuba" else []
         out = os.path.join(B.work, "out", name[:-4])
         os.makedirs(out, exist_ok=True)
+        png = os.path.join(out, "one.png")
         for j in ("1", "2"):
-            fd = B.timed("floor decode", name, j, [B.dec, "-j" + j] + skip + [path])
-            dec = B.floor_seconds(fd.out)
-            png = os.path.join(out, "one.png")
-            r1 = B.timed("polvis-c --mode dop", name, j, [B.cli, "-q", "-j" + j, "--mode", "dop", path, "-o", png])
+            d = os.path.join(out, "all-j" + j)
+            best = {}
+            for _ in range(E2E_REPS if kind == "mitsuba" else 1):
+                fd = B.timed("floor decode", name, j, [B.dec, "-j" + j] + skip + [path])
+                if "fd" not in best or B.floor_seconds(fd.out) < B.floor_seconds(best["fd"].out):
+                    best["fd"] = fd
+                r1 = B.timed("polvis-c --mode dop", name, j, [B.cli, "-q", "-j" + j, "--mode", "dop", path, "-o", png])
+                best["r1"] = r1 if "r1" not in best or r1.wall < best["r1"].wall else best["r1"]
+                B.clean(d)
+                ra = B.timed("polvis-c --all", name, j, [B.cli, "-q", "-j" + j, "--all", path, "-o", d + "/"])
+                best["ra"] = ra if "ra" not in best or ra.wall < best["ra"].wall else best["ra"]
+            dec = B.floor_seconds(best["fd"].out)
             enc1 = B.floor_seconds(B.timed("floor encode (1 PNG)", name, j, [B.enc, "-j" + j, png]).out)
-            e2e.append((name, j, "--mode dop", r1, dec, enc1, fd.rss))
-            d = B.clean(os.path.join(out, "all-j" + j))
-            ra = B.timed("polvis-c --all", name, j, [B.cli, "-q", "-j" + j, "--all", path, "-o", d + "/"])
+            e2e.append((name, j, "--mode dop", best["r1"], dec, enc1, best["fd"].rss))
             pngs = sorted(os.path.join(d, f) for f in os.listdir(d) if f.endswith(".png"))
             enca = B.floor_seconds(B.timed("floor encode (all PNGs)", name, j, [B.enc, "-j" + j] + pngs).out)
-            e2e.append((name, j, "--all", ra, dec, enca, fd.rss))
+            e2e.append((name, j, "--all", best["ra"], dec, enca, best["fd"].rss))
     return e2e
 
 
