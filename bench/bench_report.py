@@ -82,10 +82,11 @@ def header(a, m, version):
          "Written by `make bench%s` (bench/run_bench.py) on %s. Every figure is from this one run, the peers'"
          % (" QUICK=1" if a.quick else "", time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime())),
          "too; the ratios compare runs made a few seconds apart. No test times anything.", "",
-         "Machine: %s, %s online processors, Linux %s; load average at the start %s, at the end %s." %
-         (m["cpu"], m["cores"], m["kernel"], m["load"], " ".join("%.2f" % x for x in os.getloadavg())),
+         "Machine: %s, %s online processors, Linux %s; load average at the start %s (after %.0f s of waiting"
+         " for it to fall below 0.5), at the end %s (%s right after the last run, then %.0f s of waiting)." %
+         (m["cpu"], m["cores"], m["kernel"], m["load"], m["start_wait"], m["end"], m["end_raw"], m["end_wait"]),
          "Versions: " + "; ".join(version) + "."]
-    if os.getloadavg()[0] > 0.5 or float(m["load"].split()[0]) > 0.5:
+    if float(m["end"].split()[0]) > 0.5 or float(m["load"].split()[0]) > 0.5:
         L += ["", "**The machine was not idle** (load average above 0.5 at the start or the end): the absolute times",
               "are inflated and the ratios noisy; rerun on an idle machine for figures to quote."]
     if a.quick:

@@ -107,6 +107,24 @@ class Bench:
         return d
 
 
+IDLE_LOAD = 0.5  # issue 23: the machine counts as idle below this 1-minute load average
+SETTLE_S = 240   # the longest wait for it, at the start and at the end
+
+
+def load_now():
+    return " ".join("%.2f" % x for x in os.getloadavg())
+
+
+def settle(limit=SETTLE_S):
+    """Waits, doing nothing, until the 1-minute load average is below IDLE_LOAD or `limit` seconds have
+    passed; returns the seconds waited. The bench's own two-thread runs raise the load to about 1-2, which
+    decays within a few minutes; a load that stays up after the wait is somebody else's."""
+    t0 = time.monotonic()
+    while os.getloadavg()[0] >= IDLE_LOAD and time.monotonic() - t0 < limit:
+        time.sleep(5)
+    return time.monotonic() - t0
+
+
 def machine():
     cpu = "?"
     try:
@@ -118,7 +136,7 @@ def machine():
     except OSError:
         pass
     return {"cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release(),
-            "load": " ".join("%.2f" % x for x in os.getloadavg())}
+            "load": load_now()}
 
 
 E2E_REPS = 3  # rounds of the Mitsuba layout's floor decode, dop and --all: the targets' rows
@@ -294,7 +312,6 @@ def main():
     a = ap.parse_args()
     B = Bench(a.build, a.quick, a.python, a.polanalyser)
     t_start = time.perf_counter()
-    m = machine()
     version = run([B.cli, "--version"]).out.strip().splitlines()
     if a.quick:
         images = [("Mitsuba layout, PIZ", B.input("mitsuba", 1024, 768), "mitsuba"),
@@ -306,6 +323,10 @@ def main():
                   ("4-channel ZIP", B.input("mono4", 4096, 4096), "mono4"),
                   ("4-channel ZIP", B.input("mono4", 8192, 8192), "mono4")]
         heights, rss_w, n_frames, mosaic = (256, 1024, 4096, 16384), 2048, 1000, (2448, 2048)
+    waited = settle()  # after making the inputs: the first runs start on a machine at rest
+    m = machine()
+    m["start_wait"] = waited
+    print("load average at the start: %s (after %.0f s of waiting)" % (m["load"], waited), flush=True)
     e2e = measure_e2e(B, images)
     mitsuba = measure_mitsuba(B, images[0][1])
     camera = measure_camera(B, *mosaic)
@@ -313,6 +334,9 @@ def main():
     deflate = measure_deflate(B, os.path.join(B.work, "out", first, "all-j2"), first)
     rss = measure_rss(B, heights, rss_w)
     frames = measure_frames(B, n_frames)
+    m["end_raw"] = load_now()
+    m["end_wait"] = settle()
+    m["end"] = load_now()
     total = time.perf_counter() - t_start
     bench_report.write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total)
 
