@@ -9,7 +9,7 @@ sony-rgb, 24 x 16, made here from known linear Stokes fields with the measuremen
 writes DIR/polanalyser-3.0.0.json: the calls, the versions of polanalyser, OpenCV, numpy and Python, and
 per mosaic the raw codes, polanalyser's demosaiced planes (its integer type), its Stokes vectors and its
 AoLP, as little-endian arrays in base64 (so that the file is small and byte-stable: the same versions
-write the same bytes). With --compare it then compares the file byte for byte with REFDIR's (exit 1 if
+write the same bytes; numpy's AVX-512 loops are switched off, NUMPY_OFF, so that the CPU does not matter). With --compare it then compares the file byte for byte with REFDIR's (exit 1 if
 they differ), as `make renders` does for the Mitsuba images.
 
 The CLI test camera-polanalyser-frozen (tests/cli/test_camera_polanalyser.py, Python standard library only, no
@@ -36,6 +36,9 @@ W, H = 24, 16
 FULL = 65535
 SENSOR = ((90, 45), (135, 0))  # spec (E-1): [y & 1][x & 1]
 REF_NAME = "polanalyser-3.0.0.json"
+# numpy's AVX-512 loops (its dispatch targets X86_V4 and up) round arctan2 differently in the last bit from
+# its AVX2 ones, which made the committed AoLP; with them off, `write` gives the same bytes on any x86 CPU.
+NUMPY_OFF = "X86_V4 AVX512_ICL AVX512_SPR"
 ANGLES = (0, 45, 90, 135)
 CALLS = ["planes = polanalyser.demosaicing(raw, polanalyser.COLOR_PolarMono | COLOR_PolarRGB)  "
          "# 0, 45, 90, 135 degrees; uint16; colour planes B, G, R",
@@ -206,6 +209,9 @@ def main(argv):
     if a.cmd == "mosaic":
         print(json.dumps(raw_codes(a.mosaic)))
         return 0
+    if "numpy" in sys.modules:
+        raise SystemExit("polanalyser_ref.py: numpy was imported before NPY_DISABLE_CPU_FEATURES was set")
+    os.environ["NPY_DISABLE_CPU_FEATURES"] = NUMPY_OFF  # read when numpy is imported (in write)
     path = write(a.out)
     cpath = write_colour(a.out)
     if a.compare:
