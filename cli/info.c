@@ -1,5 +1,8 @@
 /* info.c - polvis-c --info: the parts, channels and attributes of an OpenEXR file and the Stokes layout
- * that libpolvis detects in each part (text on stdout). */
+ * that libpolvis detects in each part (text on stdout). Every text that comes from the file or the command
+ * line (the file name, part, layer and channel names, the handedness attribute, the layout's problem) is
+ * escaped as the messages are (tool_msg.h), so that a hostile file cannot write control bytes to a
+ * terminal. */
 #include "cli.h"
 
 #include "tool_exr.h"
@@ -7,6 +10,14 @@
 #include "tool_stdout.h"
 
 #include <stdio.h>
+
+/* pre, then s escaped (tool_fputs_escaped), then post: a write error shows in tool_stdout_flush. */
+static void info_text(const char *pre, const char *s, const char *post)
+{
+    fputs(pre, stdout);
+    (void)tool_fputs_escaped(s, stdout);
+    fputs(post, stdout);
+}
 
 static void info_window(const char *what, const int32_t *w)
 {
@@ -19,7 +30,10 @@ static void info_layout(const cli_opts *o, const tool_exr_part_info *p, const po
 {
     uint32_t k, comps = polvis_layout_components(L), nch = polvis_layout_channel_count(L);
     const char *layer = polvis_layout_layer(L);
-    printf("  stokes layer: %s%s%s\n", *layer ? "\"" : "", *layer ? layer : "(root)", *layer ? "\"" : "");
+    if (*layer)
+        info_text("  stokes layer: \"", layer, "\"\n");
+    else
+        printf("  stokes layer: (root)\n");
     printf("  stokes layout: %s\n", polvis_layout_kind_name(polvis_layout_kind(L)));
     printf("  components:");
     for (k = 0; k < 4; k++)
@@ -27,7 +41,7 @@ static void info_layout(const cli_opts *o, const tool_exr_part_info *p, const po
             printf(" S%u", (unsigned)k);
     printf("\n  channel set (%u):", (unsigned)nch);
     for (k = 0; k < nch; k++)
-        printf(" %s", polvis_layout_channel_suffix(L, k));
+        info_text(" ", polvis_layout_channel_suffix(L, k), "");
     printf("\n  reduction: %s\n", polvis_layout_reduction_text(L));
     printf("  handedness: %s (%s)\n", polvis_layout_handedness(L) < 0 ? "left" : "right",
            o->handedness ? "--handedness" : (p->handedness ? "attribute" : "attribute absent"));
@@ -40,8 +54,7 @@ static void info_layout(const cli_opts *o, const tool_exr_part_info *p, const po
         for (q = 0; q < 4; q++) {
             int32_t idx = polvis_layout_input_index(L, q, k);
             if (idx >= 0 && (p->channels[idx].x_sampling != 1 || p->channels[idx].y_sampling != 1))
-                printf("  warning: %s is subsampled; polvis-c cannot render this part\n",
-                       p->channels[idx].name);
+                info_text("  warning: ", p->channels[idx].name, " is subsampled; polvis-c cannot render this part\n");
         }
     }
     if (p->storage == TOOL_EXR_DEEP_SCANLINE || p->storage == TOOL_EXR_DEEP_TILED)
@@ -66,15 +79,19 @@ int cli_run_info(const cli_opts *o)
         return st;
     }
     n = tool_exr_part_count(f);
-    printf("file: %s\n", o->input);
+    info_text("file: ", o->input, "\n");
     printf("parts: %d\n", n);
     for (i = 0; i < n; i++) {
         const tool_exr_part_info *p = tool_exr_get_part(f, i);
         polvis_layout_params lp;
         polvis_layout *L = NULL;
         polvis_result r;
-        printf("part %d: %s%s%s%s\n", i, p->name ? "\"" : "", p->name ? p->name : "(unnamed)",
-               p->name ? "\"" : "", i == sel ? " (selected)" : "");
+        printf("part %d: ", i);
+        if (p->name)
+            info_text("\"", p->name, "\"");
+        else
+            fputs("(unnamed)", stdout);
+        printf("%s\n", i == sel ? " (selected)" : "");
         printf("  type: %s\n", tool_exr_storage_name(p->storage));
         info_window("data window", p->data_window);
         info_window("display window", p->display_window);
@@ -84,12 +101,13 @@ int cli_run_info(const cli_opts *o)
             printf("  tiles: %ux%u, %s\n", (unsigned)p->tile_w, (unsigned)p->tile_h,
                    tool_exr_level_mode_name(p->tile_level_mode));
         printf("  channels: %u\n", (unsigned)p->channel_count);
-        for (c = 0; c < p->channel_count; c++)
-            printf("    %s: %s, sampling %d %d\n", p->channels[c].name,
-                   tool_exr_pixel_type_name(p->channels[c].pixel_type), (int)p->channels[c].x_sampling,
-                   (int)p->channels[c].y_sampling);
+        for (c = 0; c < p->channel_count; c++) {
+            info_text("    ", p->channels[c].name, ": ");
+            printf("%s, sampling %d %d\n", tool_exr_pixel_type_name(p->channels[c].pixel_type),
+                   (int)p->channels[c].x_sampling, (int)p->channels[c].y_sampling);
+        }
         if (p->handedness)
-            printf("  polarisationHandedness: \"%s\"\n", p->handedness);
+            info_text("  polarisationHandedness: \"", p->handedness, "\"\n");
         else if (p->handedness_bad_type)
             printf("  polarisationHandedness: (not a string)\n");
         if (p->has_chromaticities)
@@ -103,13 +121,13 @@ int cli_run_info(const cli_opts *o)
             lp.chromaticities = p->chromaticities;
         if (p->channel_count == 0) {
             cli_layout_problem(problem, sizeof problem, POLVIS_ERR_NO_STOKES, NULL, NULL, 0);
-            printf("  stokes: none (%s)\n", problem);
+            info_text("  stokes: none (", problem, ")\n");
             continue;
         }
         r = polvis_layout_create(&lp, p->channel_names, p->channel_count, &L, detail, sizeof detail);
         if (r != POLVIS_OK) {
             cli_layout_problem(problem, sizeof problem, r, detail, p->channel_names, p->channel_count);
-            printf("  stokes: %s (%s)\n", r == POLVIS_ERR_NO_STOKES ? "none" : "error", problem);
+            info_text(r == POLVIS_ERR_NO_STOKES ? "  stokes: none (" : "  stokes: error (", problem, ")\n");
             continue;
         }
         info_layout(o, p, L);

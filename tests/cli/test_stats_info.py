@@ -1,6 +1,7 @@
 """test_stats_info.py - the end-to-end tests of --info (cli/info.c) and --stats (cli/stats.c): the
 parts and channels listed, the sanity cause counts in JSON (in the order of spec D.5), valid JSON for a
-file name that is not UTF-8, the S0-only warning line, and `--stats --mode` without -o (the statistics alone).
+file name that is not UTF-8, the S0-only warning line, `--stats --mode` without -o (the statistics alone),
+and --info's names escaped (no control byte from a hostile file reaches the terminal).
 
 Expected values: the sanity causes of expected.py (the spec's worked_examples.py, R12); the text of
 spec D.5.
@@ -89,3 +90,29 @@ def t_stats_mode_no_output(c):
     check(os.listdir(d) == [], "--stats --mode without -o wrote %s" % os.listdir(d))
     rc, _, err = c.pv("--mode", "sanity", exr, cwd=d)
     check(rc == 1 and "--mode needs -o" in err, "--mode without -o: exit %d, %r" % (rc, err))
+
+
+@test("info-escapes-names")
+def t_info_escapes(c):
+    """polvis-c(1) --info: the names a file holds (part, layer, channels), the handedness attribute and the
+    file name are escaped as the messages are (DIAGNOSTICS): control bytes and C1 controls as \\xhh, a
+    backslash doubled. Expected texts written here from that rule."""
+    lay = "L\x1b[1m"
+    chans = [(lay + ".S%d" % k, "float", [1.0, 0.5, 0.0, 0.0][k:k + 1] * 2) for k in range(4)]
+    chans.append(("X\x1b[2Jz\u009b\\", "float", [0.0, 0.0]))
+    exr = c.exr("info-escape", [{"name": "evil\x1b[31mred", "w": 2, "h": 1, "handedness": "ri\x1b]0;t\x07ght",
+                                 "channels": chans}])
+    d = c.newdir("info-esc")
+    name = os.path.join(d, "a\x1bb.exr")
+    shutil.copy(exr, name)
+    out, _ = c.pv_ok("--info", name)
+    check(not [b for b in out if b < 0x20 and b != 0x0a] and b"\xc2\x9b" not in out,
+          "raw control bytes on stdout: %r" % out)
+    text = out.decode("utf-8")
+    for want in ("file: " + d + "/a\\x1bb.exr\n", 'part 0: "evil\\x1b[31mred" (selected)\n',
+                 "    X\\x1b[2Jz\\xc2\\x9b\\\\: float", '  polarisationHandedness: "ri\\x1b]0;t\\x07ght"\n',
+                 "  stokes: error (polarisationHandedness 'ri\\x1b]0;t\\x07ght' is neither"):
+        check(want in text, "--info lacks %r:\n%s" % (want, text))
+    out, _ = c.pv_ok("--info", "--handedness", "right", name)
+    text = out.decode("utf-8")
+    check('  stokes layer: "L\\x1b[1m"\n' in text, "--info lacks the escaped layer:\n%s" % text)

@@ -65,27 +65,38 @@ static size_t utf8_printable(const unsigned char *s, size_t n)
     return len;
 }
 
-/* Writes the bytes of text to buf (flushed to stderr when full), escaped: a control byte (0x00-0x1F,
- * 0x7F), a byte that is not part of valid UTF-8 and a C1 control as \xHH, a backslash as \\. */
+/* The escaped form of the byte (or valid UTF-8 sequence) at s, n > 0 bytes left, into piece: a control
+ * byte (0x00-0x1F, 0x7F), a byte that is not part of valid UTF-8 and a C1 control as \xHH, a backslash
+ * as \\, anything else as itself. Returns its length; *adv receives the bytes of s it stands for. */
+static size_t escape_piece(const unsigned char *s, size_t n, char piece[8], size_t *adv)
+{
+    const size_t u = s[0] >= 0x80 ? utf8_printable(s, n) : 0;
+    *adv = 1;
+    if (s[0] == '\\') {
+        memcpy(piece, "\\\\", 2);
+        return 2;
+    }
+    if (s[0] >= 0x20 && s[0] < 0x7F) {
+        piece[0] = (char)s[0];
+        return 1;
+    }
+    if (u > 0) {
+        memcpy(piece, s, u);
+        *adv = u;
+        return u;
+    }
+    snprintf(piece, 8, "\\x%02x", s[0]);
+    return 4;
+}
+
+/* Writes the bytes of text to buf (flushed to stderr when full), escaped (escape_piece). */
 static void put_escaped(char *buf, size_t size, size_t *used, const char *text)
 {
     const unsigned char *s = (const unsigned char *)text;
     size_t n = strlen(text), i = 0;
     while (i < n) {
         char piece[8];
-        size_t len = 1, adv = 1, u = s[i] >= 0x80 ? utf8_printable(s + i, n - i) : 0;
-        if (s[i] == '\\') {
-            memcpy(piece, "\\\\", 2);
-            len = 2;
-        } else if (s[i] >= 0x20 && s[i] < 0x7F) {
-            piece[0] = (char)s[i];
-        } else if (u > 0) {
-            memcpy(piece, s + i, u);
-            len = adv = u;
-        } else {
-            snprintf(piece, sizeof piece, "\\x%02x", s[i]);
-            len = 4;
-        }
+        size_t adv, len = escape_piece(s + i, n - i, piece, &adv);
         if (*used + len > size) {
             fwrite(buf, 1, *used, stderr);
             *used = 0;
@@ -94,6 +105,20 @@ static void put_escaped(char *buf, size_t size, size_t *used, const char *text)
         *used += len;
         i += adv;
     }
+}
+
+int tool_fputs_escaped(const char *text, FILE *fp)
+{
+    const unsigned char *s = (const unsigned char *)text;
+    size_t n = strlen(text), i = 0;
+    while (i < n) {
+        char piece[8];
+        size_t adv, len = escape_piece(s + i, n - i, piece, &adv);
+        if (fwrite(piece, 1, len, fp) != len)
+            return EOF;
+        i += adv;
+    }
+    return 0;
 }
 
 /* The line is formatted first and written with one fwrite: stderr is unbuffered, so piecewise

@@ -8,6 +8,7 @@
 #define TOOL_MSG_H
 #include <stdarg.h>
 #include <stddef.h>
+#include <stdio.h>
 
 #if defined(__GNUC__) || defined(__clang__)
 #define TOOL_PRINTF(f, a) __attribute__((format(printf, f, a)))
@@ -25,6 +26,10 @@ void tool_verror(const char *file, const char *fmt, va_list ap);
 
 /* On (a progress line is drawn on the terminal): every message first erases the line ("\r\033[K"). */
 void tool_msg_clear_line(int on);
+
+/* text on fp, escaped as the messages are: the names a file holds, printed on standard output (--info).
+ * Returns 0, or EOF on a write error. */
+int tool_fputs_escaped(const char *text, FILE *fp);
 
 /* The text of fmt and ap (malloc'd), or NULL when out of memory. */
 char *tool_vformat(const char *fmt, va_list ap);
