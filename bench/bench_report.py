@@ -95,10 +95,10 @@ def header(a, m, version):
     return L
 
 
-def e2e_table(e2e):
+def e2e_table(e2e, reps):
     L = ["", "## End to end against the floor (decode-only + encode-only, same thread count)", "",
          "The Mitsuba layout's floor decode, `--mode dop` and `--all` (the rows the targets compare) are the "
-         "least of 3 interleaved rounds; every other row is one run.", "",
+         "least of %d interleaved rounds; every other row is one run." % reps, "",
          "| input | -j | action | polvis-c s | CPU s | system s | page faults (minor/major) | peak RSS MiB | floor decode s (RSS MiB) "
          "| floor encode s | ratio to floor |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     worst = 0.0
@@ -161,12 +161,12 @@ def rss_frames(a, rss, frames):
     return L
 
 
-def write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total):
+def write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total, reps):
     L = header(a, m, version)
     L += ["", "## Targets of issue 23", "", "| target | measured | verdict |", "|---|---|---|"]
     for t, meas, v in targets(a, B, e2e, mitsuba, camera):
         L.append("| %s | %s | %s |" % (t, meas, v))
-    L += e2e_table(e2e) + peers(mitsuba, camera, deflate) + rss_frames(a, rss, frames)
+    L += e2e_table(e2e, reps) + peers(mitsuba, camera, deflate) + rss_frames(a, rss, frames)
     L += ["", "## Commands", "", "Exactly as run (paths relative to the top of the tree; long lists of inputs cut):", "", "```"]
     L += B.commands + ["```", "", "Whole run: %.0f s wall." % total]
     with open(a.out, "w") as f:

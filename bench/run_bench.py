@@ -142,6 +142,12 @@ def machine():
 E2E_REPS = 3  # rounds of the Mitsuba layout's floor decode, dop and --all: the targets' rows
 
 
+def keep_least(best, key, run, seconds):
+    """best[key] = run when it is the first of its key or its seconds(run) is less than the kept one's."""
+    if key not in best or seconds(run) < seconds(best[key]):
+        best[key] = run
+
+
 def measure_e2e(B, images):
     """Each image at -j1 and -j2: the decode floor, --mode dop, its encode floor, --all and its encode floor.
     The Mitsuba layout, whose rows the targets of issue 23 compare, runs the decode floor, dop and --all
@@ -158,14 +164,15 @@ def measure_e2e(B, images):
             d = os.path.join(out, "all-j" + j)
             best = {}
             for _ in range(E2E_REPS if kind == "mitsuba" else 1):
-                fd = B.timed("floor decode", name, j, [B.dec, "-j" + j] + skip + [path])
-                if "fd" not in best or B.floor_seconds(fd.out) < B.floor_seconds(best["fd"].out):
-                    best["fd"] = fd
-                r1 = B.timed("polvis-c --mode dop", name, j, [B.cli, "-q", "-j" + j, "--mode", "dop", path, "-o", png])
-                best["r1"] = r1 if "r1" not in best or r1.wall < best["r1"].wall else best["r1"]
+                keep_least(best, "fd", B.timed("floor decode", name, j, [B.dec, "-j" + j] + skip + [path]),
+                           lambda r: B.floor_seconds(r.out))
+                keep_least(best, "r1", B.timed("polvis-c --mode dop", name, j,
+                                               [B.cli, "-q", "-j" + j, "--mode", "dop", path, "-o", png]),
+                           lambda r: r.wall)
                 B.clean(d)
-                ra = B.timed("polvis-c --all", name, j, [B.cli, "-q", "-j" + j, "--all", path, "-o", d + "/"])
-                best["ra"] = ra if "ra" not in best or ra.wall < best["ra"].wall else best["ra"]
+                keep_least(best, "ra", B.timed("polvis-c --all", name, j,
+                                               [B.cli, "-q", "-j" + j, "--all", path, "-o", d + "/"]),
+                           lambda r: r.wall)
             dec = B.floor_seconds(best["fd"].out)
             enc1 = B.floor_seconds(B.timed("floor encode (1 PNG)", name, j, [B.enc, "-j" + j, png]).out)
             e2e.append((name, j, "--mode dop", best["r1"], dec, enc1, best["fd"].rss))
@@ -338,7 +345,7 @@ def main():
     m["end_wait"] = settle()
     m["end"] = load_now()
     total = time.perf_counter() - t_start
-    bench_report.write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total)
+    bench_report.write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total, E2E_REPS)
 
 
 if __name__ == "__main__":

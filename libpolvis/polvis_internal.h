@@ -204,8 +204,9 @@ double polvis__cie_xbar(double lambda_nm); /* spec 1.1 Appendix A.2 (polvis_cie_
 /* Spec 1.2, section 21 (polvis_wheel.c): the linear colour W of the wheel (POLVIS_WHEEL_*, checked) at
  * the angle of (S1, S2); the wheels' linear colours (polvis_wheel_table.c, generated from Appendix F). */
 void polvis__wheel_colour(uint32_t wheel, double s1, double s2, double c[3]);
-/* The colour W of a wheel's cell: the entry 0..255 of `cyclic` (21.3) or the hue step 0..178 of `hsv`
- * (21.2), i.e. polvis__wheel_colour of an angle in that cell. */
+/* The colour W of a wheel's cell, given as trunc(u) of the rule's u: the hue step 0..178 of `hsv` (21.2),
+ * or for `cyclic` (21.3) the entry u mod 256 (u = 256 wraps to entry 0); i.e. polvis__wheel_colour of an
+ * angle in that cell. */
 void polvis__wheel_cell(uint32_t wheel, unsigned cell, double c[3]);
 extern const double polvis__wheel_cbc1_lin[256][3]; /* (21.4) of each entry of CET-CBC1 */
 extern const double polvis__wheel_hsv_lin[256];     /* (21.4) of code / 255 */

@@ -1,8 +1,9 @@
 /* polvis_kern_avx2.c - the per-block kernels with AVX2, 4 pixels per vector (polvis_simd.h). Built
  * with -mavx2 (libpolvis.mk; not -mfma, and -ffp-contract=off), and called only after
  * polvis__isa_available(POLVIS__ISA_AVX2) said yes. The source of the kernels is polvis_kern.h and, for
- * the filter images, polvis_filtkern.h; this file maps their vector operations onto AVX/AVX2. The comparisons are the ordered, quiet predicates,
- * which give SSE2's cmplt/cmpgt/cmple/cmpeq results for every operand.
+ * the filter images, polvis_filtkern.h; this file maps their vector operations onto AVX/AVX2. The
+ * comparisons are the ordered, quiet predicates, which give SSE2's cmplt/cmpgt/cmple/cmpeq results for
+ * every operand.
  *
  * SPDX-License-Identifier: MIT
  */

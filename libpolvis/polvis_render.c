@@ -457,6 +457,7 @@ static size_t polvis__shade_outputs(int isa, const polvis_shade_output *const *o
                                     const polvis__blocks *it, const double *rec, const uint8_t *cz,
                                     polvis__soa *soa)
 {
+    const int vector = isa != POLVIS__ISA_SCALAR && polvis__vector_mode(&full[0]);
     const polvis_render_params *ps[POLVIS__SAME];
     uint8_t *rgb[POLVIS__SAME];
     size_t run = 0;
@@ -464,9 +465,8 @@ static size_t polvis__shade_outputs(int isa, const polvis_shade_output *const *o
         ps[run] = &full[run];
         rgb[run] = o[run]->rgb8 + (ptrdiff_t)it->y * o[run]->rgb_stride + (size_t)3 * it->x;
         run++;
-    } while (isa != POLVIS__ISA_SCALAR && polvis__vector_mode(&full[0]) && run < left && run < POLVIS__SAME
-             && polvis__same_colour(&full[0], &full[run]));
-    if (isa == POLVIS__ISA_SCALAR || !polvis__vector_mode(&full[0]))
+    } while (vector && run < left && run < POLVIS__SAME && polvis__same_colour(&full[0], &full[run]));
+    if (!vector)
         polvis__shade_run(&full[0], rec, cz, it->n, rgb[0]);
     else
         polvis__shade_soa(isa, ps, run, soa, it->n, rgb);

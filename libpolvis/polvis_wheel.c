@@ -48,7 +48,7 @@ void polvis__wheel_cell(uint32_t wheel, unsigned cell, double c[3])
         for (k = 0; k < 3; k++)
             c[k] = polvis__wheel_hsv_lin[code[k]]; /* (21.4) of code / 255 */
     } else {
-        const double *e = polvis__wheel_cbc1_lin[cell];
+        const double *e = polvis__wheel_cbc1_lin[cell & 255u]; /* 256 wraps to entry 0 */
         for (k = 0; k < 3; k++)
             c[k] = e[k]; /* (21.4) of the entry */
     }
@@ -59,8 +59,8 @@ void polvis__wheel_colour(uint32_t wheel, double s1, double s2, double c[3])
     const double t = polvis__wheel_t(s1, s2);
     if (wheel == POLVIS_WHEEL_HSV) /* (21.2): t * 179 < 179, truncation toward zero */
         polvis__wheel_cell(wheel, (unsigned)(t * 179.0), c);
-    else /* (21.3): the nearest entry; t * 256 is exact, + 0.5 rounds once, 256 wraps to entry 0 */
-        polvis__wheel_cell(wheel, (unsigned)(size_t)(t * 256.0 + 0.5) & 255u, c);
+    else /* (21.3): the nearest entry; t * 256 is exact, + 0.5 rounds once */
+        polvis__wheel_cell(wheel, (unsigned)(t * 256.0 + 0.5), c);
 }
 
 polvis_result polvis_wheel_code(polvis_wheel wheel, double s1, double s2, uint8_t code[3])

@@ -89,8 +89,7 @@ void POLVIS__K(polvis__soa_wheel)(polvis__soa *soa, uint32_t wheel, size_t n)
             if (ss[l] == 0) {
                 polvis__wheel_colour(wheel, soa->v[1][p + l], soa->v[2][p + l], c);
             } else {
-                const unsigned cell = (unsigned)us[l]; /* u >= 0 */
-                polvis__wheel_cell(wheel, wheel == POLVIS_WHEEL_HSV ? cell : cell & 255u, c);
+                polvis__wheel_cell(wheel, (unsigned)us[l], c); /* u >= 0: trunc(u) */
             }
             soa->w[0][p + l] = c[0];
             soa->w[1][p + l] = c[1];

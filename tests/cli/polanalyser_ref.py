@@ -9,7 +9,8 @@ sony-rgb, 24 x 16, made here from known linear Stokes fields with the measuremen
 writes DIR/polanalyser-3.0.0.json: the calls, the versions of polanalyser, OpenCV, numpy and Python, and
 per mosaic the raw codes, polanalyser's demosaiced planes (its integer type), its Stokes vectors and its
 AoLP, as little-endian arrays in base64 (so that the file is small and byte-stable: the same versions
-write the same bytes; numpy's AVX-512 loops are switched off, NUMPY_OFF, so that the CPU does not matter). With --compare it then compares the file byte for byte with REFDIR's (exit 1 if
+write the same bytes; numpy's AVX-512 loops are switched off, NUMPY_OFF, so that the CPU does not
+matter). With --compare it then compares the file byte for byte with REFDIR's (exit 1 if
 they differ), as `make renders` does for the Mitsuba images.
 
 The CLI test camera-polanalyser-frozen (tests/cli/test_camera_polanalyser.py, Python standard library only, no

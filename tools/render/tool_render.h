@@ -10,8 +10,9 @@
  *     sub-bands of sub_rows rows (a small buffer) and shades every plot into the band's RGB rows;
  *     the sinks only hand the rows to the plots;
  *   - many (polvis-c --all): the work step reduces the whole band; each sink (a group: the compositions
- *     of one kind, or of both AoLP kinds, which then share each block's wheel colours) shades its plots sub-band by sub-band into a small buffer of its own and hands those
- *     rows to the plots, so no band holds every plot's rows.
+ *     of one kind, or of both AoLP kinds, which then share each block's wheel colours) shades its
+ *     plots sub-band by sub-band into a small buffer of its own and hands those rows to the plots, so
+ *     no band holds every plot's rows.
  * The filter images (spec 16) are made from the band's channels in the work step either way. The bytes
  * are the same both ways (every pixel is reduced and shaded on its own). */
 #ifndef TOOL_RENDER_H
