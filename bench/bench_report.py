@@ -21,7 +21,24 @@ def verdict(ok, miss):
     return "met" if ok else "missed (%s)" % miss
 
 
-def targets(a, B, e2e, mitsuba, camera):
+def isal_speed(deflate):
+    """ISA-L level 1's MB/s in the deflate engines' table ("| ISA-L igzip | 1 | 568 | ..."), or None."""
+    for line in (deflate or "").splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) > 2 and cells[0] == "ISA-L igzip" and cells[1] == "1":
+            return float(cells[2])
+    return None
+
+
+def spread(rounds, num, den):
+    """The ratio num/den of each interleaved round (their indices in the round's tuple) and the median, as
+    text: the least of each program is the figure of the verdict; these show how far the VM's drift moves it."""
+    rs = sorted(x[num] / x[den] for x in rounds)
+    mid = rs[len(rs) // 2] if len(rs) % 2 else (rs[len(rs) // 2 - 1] + rs[len(rs) // 2]) / 2
+    return "per round %s, median %.2fx" % (", ".join("%.2f" % (x[num] / x[den]) for x in rounds), mid)
+
+
+def targets(a, B, e2e, mitsuba, camera, deflate, rss):
     """The rows of issue 23's target list: (target, measured, verdict)."""
     T = []
     name = e2e[0][0]
@@ -33,9 +50,12 @@ def targets(a, B, e2e, mitsuba, camera):
     else:
         T.append(("dop of %s, -j2: >= 3x Mitsuba polvis.py" % name, "not measured (no mitsuba)", "not measured"))
     r = dop[3].wall / dop[4]
-    T.append(("dop of %s, -j2: <= 1.05x the decode floor" % name, "%.3f s vs floor %.3f s: %.2fx" % (dop[3].wall, dop[4], r),
-              verdict(r <= 1.05, "%.0f %% over; the rest is the reduce, one shade, one PNG: its encode floor is %.3f s"
-                      % (100 * (r / 1.05 - 1), dop[5]))))
+    rounds = B.rounds[(name, "2")]
+    T.append(("dop of %s, -j2: <= 1.05x the decode floor" % name, "%.3f s vs floor %.3f s: %.2fx (%s)"
+              % (dop[3].wall, dop[4], r, spread(rounds, 1, 0)),
+              verdict(r <= 1.05, "%.0f %% over; CPU %.2f s against the floor's %.2f s (%.0f %% more): the reduce, one "
+                      "shade, one PNG (its encode floor %.3f s)" % (100 * (r / 1.05 - 1), dop[3].cpu, dop[7],
+                                                                      100 * (dop[3].cpu / dop[7] - 1), dop[5]))))
     if mitsuba:
         tall = sum(x.wall for x in mitsuba["runs"])
         sp = tall / mitsuba["ours12"].wall
@@ -45,11 +65,16 @@ def targets(a, B, e2e, mitsuba, camera):
     else:
         T.append(("the 12 plots of Mitsuba's three runs: >= 8x", "not measured (no mitsuba)", "not measured"))
     r = all_[3].wall / dop[3].wall
-    T.append(("--all <= 2.5x --mode dop (%s, -j2)" % name, "%.3f s vs %.3f s: %.2fx" % (all_[3].wall, dop[3].wall, r),
-              verdict(r <= 2.5, "%.0f %% over; --all's CPU %.1f s against dop's %.1f s (36 plots shaded, filtered, "
-                      "deflated; encode floor of its PNGs %.3f s)" % (100 * (r / 2.5 - 1), all_[3].cpu, dop[3].cpu, all_[5]))))
+    isal = isal_speed(deflate)
+    T.append(("--all <= 2.5x --mode dop (%s, -j2)" % name, "%.3f s vs %.3f s: %.2fx (%s)"
+              % (all_[3].wall, dop[3].wall, r, spread(rounds, 2, 1)),
+              verdict(r <= 2.5, "%.0f %% over; --all's CPU %.1f s against dop's %.1f s: 36 plots shaded, filtered, "
+                      "deflated (the encode floor of its PNGs alone: %.3f s at -j2, %.2fx dop; ISA-L level 1 did %s MB/s on "
+                      "these plots, below)" % (100 * (r / 2.5 - 1), all_[3].cpu, dop[3].cpu, all_[5], all_[5] / dop[3].wall,
+                                               "%.0f" % isal if isal else "?"))))
     camera_targets(T, camera)
-    worst = max([row[3].rss for row in e2e] + [camera["ours"].rss] + ([mitsuba["ours12"].rss] if mitsuba else []))
+    worst = max([row[3].rss for row in e2e] + [camera["ours"].rss, camera["all"].rss] + [row[4] for row in rss]
+                + ([mitsuba["ours12"].rss] if mitsuba else []))
     floor_rss = max(row[6] for row in e2e)
     T.append(("peak RSS <= 64 MiB in every row", "largest %.0f MiB (decode floors up to %.0f MiB)" % (worst, floor_rss),
               verdict(worst <= RSS_LIMIT, "by %.0f MiB: see the RSS column; OpenEXRCore's PIZ chunk buffers of the 16-channel "
@@ -63,8 +88,7 @@ def camera_targets(T, camera):
     if "peer" in camera:
         sp = camera["peer"].wall / ours.wall
         T.append(("%s: >= 3x polanalyser's pipeline (processes)" % what, "%.3f s vs %.3f s: %.2fx" % (ours.wall, camera["peer"].wall, sp),
-                  verdict(sp >= 3, "%.0f %% short; polvis-c reads the whole mosaic and holds the frame at full size "
-                          "(%.0f MiB): the band-by-band camera path is another branch's" % (100 * (1 - sp / 3), ours.rss))))
+                  verdict(sp >= 3, "%.0f %% short" % (100 * (1 - sp / 3)))))
         r = ours.wall / camera["floor"]
         T.append(("%s: <= 1.2x polanalyser's PNG decode + encode" % what, "%.3f s vs %.3f s: %.2fx" % (ours.wall, camera["floor"], r),
                   verdict(r <= 1.2, "%.0f %% over" % (100 * (r / 1.2 - 1)))))
@@ -102,7 +126,7 @@ def e2e_table(e2e, reps):
          "| input | -j | action | polvis-c s | CPU s | system s | page faults (minor/major) | peak RSS MiB | floor decode s (RSS MiB) "
          "| floor encode s | ratio to floor |", "|---|---|---|---|---|---|---|---|---|---|---|"]
     worst = 0.0
-    for name, j, act, r, d, e, frss in e2e:
+    for name, j, act, r, d, e, frss, _ in e2e:
         ratio = r.wall / (d + e) if d + e > 0 else float("nan")
         worst = max(worst, ratio)
         L.append("| %s | %s | %s | %.3f | %.2f | %.2f | %d/%d | %.0f | %.3f (%.0f) | %.3f | %.2f |" %
@@ -128,6 +152,9 @@ def peers(mitsuba, camera, deflate):
           "| run | s | system s | peak RSS MiB |", "|---|---|---|---|"]
     o = camera["ours"]
     L.append("| polvis-c -j2 --camera sony-mono --bits 12 --mode dop | %.3f | %.2f | %.0f |" % (o.wall, o.sys, o.rss))
+    o = camera["all"]
+    L.append("| polvis-c -j2 --camera sony-mono --bits 12 --all (every plot, for its RSS) | %.3f | %.2f | %.0f |"
+             % (o.wall, o.sys, o.rss))
     if "peer" in camera:
         p = camera["peer"]
         L.append("| polanalyser + OpenCV: read, demosaic, Stokes, DoLP, write | %.3f | %.2f | %.0f |" % (p.wall, p.sys, p.rss))
@@ -142,12 +169,16 @@ def peers(mitsuba, camera, deflate):
 
 
 def rss_frames(a, rss, frames):
-    L = ["", "## Peak RSS against height (--mode dop, width %d)" % rss[0][0], "", "| height | -j | peak RSS MiB | s |",
-         "|---|---|---|---|"]
-    for w, h, j, r, t in rss:
-        L.append("| %d | %s | %.0f | %.3f |" % (h, j, r, t))
-    mx = max(r for _, _, _, r, _ in rss)
-    L += ["", "Target: peak RSS <= 64 MiB: %s (largest %.0f MiB)." % ("met" if mx <= 64 else "missed", mx),
+    L = []
+    for act, layout in (("--mode dop", "4-channel ZIP"), ("--all", "Mitsuba layout, PIZ")):
+        rows = [row for row in rss if row[0] == act]
+        L += ["", "## Peak RSS against height (%s, %s, width %d)" % (act, layout, rows[0][1]), "",
+              "| height | -j | peak RSS MiB | s |", "|---|---|---|---|"]
+        for _, w, h, j, r, t in rows:
+            L.append("| %d | %s | %.0f | %.3f |" % (h, j, r, t))
+    mx = max(row[4] for row in rss)
+    L += ["", "Target: peak RSS <= 64 MiB: %s (largest %.0f MiB; the --all rows of height %d are in the table above)."
+          % ("met" if mx <= RSS_LIMIT else "missed", mx, 768 if a.quick else 3072),
           "", "## Many frames (64x48, 4-channel ZIP, one @list)", "",
           "| -j | frames | polvis-c s | frames/s | floor decode back to back s (one process) | throughput vs decode floor "
           "| floor encode back to back s | throughput vs decode + encode floor |", "|---|---|---|---|---|---|---|---|"]
@@ -164,7 +195,7 @@ def rss_frames(a, rss, frames):
 def write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total, reps):
     L = header(a, m, version)
     L += ["", "## Targets of issue 23", "", "| target | measured | verdict |", "|---|---|---|"]
-    for t, meas, v in targets(a, B, e2e, mitsuba, camera):
+    for t, meas, v in targets(a, B, e2e, mitsuba, camera, deflate, rss):
         L.append("| %s | %s | %s |" % (t, meas, v))
     L += e2e_table(e2e, reps) + peers(mitsuba, camera, deflate) + rss_frames(a, rss, frames)
     L += ["", "## Commands", "", "Exactly as run (paths relative to the top of the tree; long lists of inputs cut):", "", "```"]

@@ -70,6 +70,7 @@ class Bench:
         self.polanalyser = polanalyser
         self.commands = []
         self.rows = []  # (what, image, j, Run)
+        self.rounds = {}  # (image, j): per interleaved round of measure_e2e, (floor decode s, dop s, --all s)
         os.makedirs(self.work, exist_ok=True)
 
     def rel(self, p):
@@ -139,7 +140,7 @@ def machine():
             "load": load_now()}
 
 
-E2E_REPS = 3  # rounds of the Mitsuba layout's floor decode, dop and --all: the targets' rows
+E2E_REPS = 5  # rounds of the Mitsuba layout's floor decode, dop and --all: the targets' rows
 
 
 def keep_least(best, key, run, seconds):
@@ -153,7 +154,7 @@ def measure_e2e(B, images):
     The Mitsuba layout, whose rows the targets of issue 23 compare, runs the decode floor, dop and --all
     E2E_REPS times in interleaved rounds and keeps the least time of each (this VM's speed drifts by tens
     of per cent within minutes; the least of a few runs is the steadiest figure of each program)."""
-    e2e = []  # (image, j, action, Run, floor decode s, floor encode s, floor decode RSS MiB)
+    e2e = []  # (image, j, action, Run, floor decode s, floor encode s, floor decode RSS MiB, floor decode CPU s)
     for label, path, kind in images:
         name = os.path.basename(path)
         skip = ["--skip", "R,G,B,A"] if kind == "mitsuba" else []
@@ -164,21 +165,20 @@ def measure_e2e(B, images):
             d = os.path.join(out, "all-j" + j)
             best = {}
             for _ in range(E2E_REPS if kind == "mitsuba" else 1):
-                keep_least(best, "fd", B.timed("floor decode", name, j, [B.dec, "-j" + j] + skip + [path]),
-                           lambda r: B.floor_seconds(r.out))
-                keep_least(best, "r1", B.timed("polvis-c --mode dop", name, j,
-                                               [B.cli, "-q", "-j" + j, "--mode", "dop", path, "-o", png]),
-                           lambda r: r.wall)
+                fd = B.timed("floor decode", name, j, [B.dec, "-j" + j] + skip + [path])
+                keep_least(best, "fd", fd, lambda r: B.floor_seconds(r.out))
+                r1 = B.timed("polvis-c --mode dop", name, j, [B.cli, "-q", "-j" + j, "--mode", "dop", path, "-o", png])
+                keep_least(best, "r1", r1, lambda r: r.wall)
                 B.clean(d)
-                keep_least(best, "ra", B.timed("polvis-c --all", name, j,
-                                               [B.cli, "-q", "-j" + j, "--all", path, "-o", d + "/"]),
-                           lambda r: r.wall)
+                ra = B.timed("polvis-c --all", name, j, [B.cli, "-q", "-j" + j, "--all", path, "-o", d + "/"])
+                keep_least(best, "ra", ra, lambda r: r.wall)
+                B.rounds.setdefault((name, j), []).append((B.floor_seconds(fd.out), r1.wall, ra.wall))
             dec = B.floor_seconds(best["fd"].out)
             enc1 = B.floor_seconds(B.timed("floor encode (1 PNG)", name, j, [B.enc, "-j" + j, png]).out)
-            e2e.append((name, j, "--mode dop", best["r1"], dec, enc1, best["fd"].rss))
+            e2e.append((name, j, "--mode dop", best["r1"], dec, enc1, best["fd"].rss, best["fd"].cpu))
             pngs = sorted(os.path.join(d, f) for f in os.listdir(d) if f.endswith(".png"))
             enca = B.floor_seconds(B.timed("floor encode (all PNGs)", name, j, [B.enc, "-j" + j] + pngs).out)
-            e2e.append((name, j, "--all", best["ra"], dec, enca, best["fd"].rss))
+            e2e.append((name, j, "--all", best["ra"], dec, enca, best["fd"].rss, best["fd"].cpu))
     return e2e
 
 
@@ -239,6 +239,9 @@ def measure_camera(B, w, h):
     os.makedirs(os.path.dirname(out), exist_ok=True)
     res["ours"] = B.timed("polvis-c camera --mode dop", res["name"], "2",
                           [B.cli, "-q", "-j2", "--camera", "sony-mono", "--bits", "12", "--mode", "dop", mos, "-o", out])
+    d = B.clean(os.path.join(B.work, "out", "mosaic-all"))  # every plot of the mosaic: its peak RSS (issue 23, item 3)
+    res["all"] = B.timed("polvis-c camera --all", res["name"], "2",
+                         [B.cli, "-q", "-j2", "--camera", "sony-mono", "--bits", "12", "--all", mos, "-o", d + "/"])
     if B.polanalyser:
         pd = os.path.join(HERE, "polanalyser_dop.py")
         res["peer"] = B.timed("polanalyser + OpenCV DoLP", res["name"], "-",
@@ -270,14 +273,20 @@ def measure_deflate(B, plots_dir, stem):
     return B.timed("deflate engines", stem, "1", [B.deflate] + pngs).out
 
 
-def measure_rss(B, heights, rss_w):
+def measure_rss(B, heights, rss_w, all_heights, all_w):
+    """Peak RSS against height: --mode dop of the 4-channel layout at rss_w; --all of the Mitsuba layout
+    (16 float channels, PIZ: the largest bands) at all_w, which issue 23 bounds at width 4096 and any
+    height. Rows (action, width, height, -j, RSS MiB, wall s)."""
     rss = []
-    for h in heights:
-        p = B.input("mono4", rss_w, h)
-        for j in ("1", "2"):
-            r = B.timed("RSS --mode dop", os.path.basename(p), j,
-                        [B.cli, "-q", "-j" + j, "--mode", "dop", p, "-o", os.path.join(B.work, "rss.png")])
-            rss.append((rss_w, h, j, r.rss, r.wall))
+    for act, kind, w, hs in (("--mode dop", "mono4", rss_w, heights), ("--all", "mitsuba", all_w, all_heights)):
+        for h in hs:
+            p = B.input(kind, w, h)
+            for j in ("1", "2"):
+                out = os.path.join(B.work, "rss.png") if act != "--all" else B.clean(os.path.join(B.work, "rss-all")) + "/"
+                r = B.timed("RSS " + act, os.path.basename(p), j, [B.cli, "-q", "-j" + j] + act.split() + [p, "-o", out])
+                rss.append((act, w, h, j, r.rss, r.wall))
+            if act == "--all":
+                os.unlink(p)  # 1.4 GB at 4096 x 8192: not kept for the next run
     return rss
 
 
@@ -325,11 +334,13 @@ def main():
                   ("4-channel ZIP", B.input("mono4", 1024, 1024), "mono4"),
                   ("4-channel ZIP", B.input("mono4", 2048, 2048), "mono4")]
         heights, rss_w, n_frames, mosaic = (128, 512, 2048), 1024, 100, (1224, 1024)
+        all_heights, all_w = (128, 2048), 1024
     else:
         images = [("Mitsuba layout, PIZ", B.input("mitsuba", 4096, 3072), "mitsuba"),
                   ("4-channel ZIP", B.input("mono4", 4096, 4096), "mono4"),
                   ("4-channel ZIP", B.input("mono4", 8192, 8192), "mono4")]
         heights, rss_w, n_frames, mosaic = (256, 1024, 4096, 16384), 2048, 1000, (2448, 2048)
+        all_heights, all_w = (256, 8192), 4096
     waited = settle()  # after making the inputs: the first runs start on a machine at rest
     m = machine()
     m["start_wait"] = waited
@@ -339,7 +350,7 @@ def main():
     camera = measure_camera(B, *mosaic)
     first = os.path.basename(images[0][1])[:-4]
     deflate = measure_deflate(B, os.path.join(B.work, "out", first, "all-j2"), first)
-    rss = measure_rss(B, heights, rss_w)
+    rss = measure_rss(B, heights, rss_w, all_heights, all_w)
     frames = measure_frames(B, n_frames)
     m["end_raw"] = load_now()
     m["end_wait"] = settle()
