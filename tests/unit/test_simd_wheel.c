@@ -108,8 +108,10 @@ static void vector_wheels_equal_scalar(void **state)
     static polvis__soa want, got;
     size_t blk, p;
     uint32_t wheel;
-    int isa;
+    int isa, avail[POLVIS__ISA_COUNT] = {0};
     (void)state;
+    for (isa = POLVIS__ISA_SSE2; isa < POLVIS__ISA_COUNT; isa++)
+        avail[isa] = unit_form_available(isa); /* says so once when a form is missing */
     for (wheel = POLVIS_WHEEL_CYCLIC; wheel <= POLVIS_WHEEL_HSV; wheel++)
         for (blk = 0; blk < blocks; blk++) {
             const size_t n = blk % 5u ? POLVIS__BLOCK : 1u + blk % POLVIS__BLOCK;
@@ -125,7 +127,7 @@ static void vector_wheels_equal_scalar(void **state)
             got = want;
             polvis__soa_wheel(&want, wheel, n);
             for (isa = POLVIS__ISA_SSE2; isa < POLVIS__ISA_COUNT; isa++) {
-                if (!polvis__isa_available(isa))
+                if (!avail[isa])
                     continue;
                 got.wheel = POLVIS__NO_WHEEL;
                 memset(got.w, 0x5a, sizeof got.w);
