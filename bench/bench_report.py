@@ -110,8 +110,8 @@ def header(a, m, version):
          " for it to fall below 0.5), at the end %s (%s right after the last run, then %.0f s of waiting)." %
          (m["cpu"], m["cores"], m["kernel"], m["load"], m["start_wait"], m["end"], m["end_raw"], m["end_wait"]),
          "Versions: " + "; ".join(version) + "."]
-    if float(m["end"].split()[0]) > 0.5 or float(m["load"].split()[0]) > 0.5:
-        L += ["", "**The machine was not idle** (load average above 0.5 at the start or the end): the absolute times",
+    if float(m["end"].split()[0]) >= 0.5 or float(m["load"].split()[0]) >= 0.5:  # idle: below 0.5 (issue 23)
+        L += ["", "**The machine was not idle** (load average not below 0.5 at the start or the end): the absolute times",
               "are inflated and the ratios noisy; rerun on an idle machine for figures to quote."]
     if a.quick:
         L += ["", "QUICK=1: smaller inputs than the targets name (1024x768 render, 1224x1024 mosaic); the verdicts",

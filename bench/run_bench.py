@@ -118,12 +118,16 @@ def load_now():
 
 def settle(limit=SETTLE_S):
     """Waits, doing nothing, until the 1-minute load average is below IDLE_LOAD or `limit` seconds have
-    passed; returns the seconds waited. The bench's own two-thread runs raise the load to about 1-2, which
-    decays within a few minutes; a load that stays up after the wait is somebody else's."""
+    passed; returns the seconds waited and the load averages of the sample that ended the wait (the
+    figure BENCHMARKS.md gives: a second reading can already be the kernel's next 5-s update). The
+    bench's own two-thread runs raise the load to about 1-2, which decays within a few minutes; a load
+    that stays up after the wait is somebody else's."""
     t0 = time.monotonic()
-    while os.getloadavg()[0] >= IDLE_LOAD and time.monotonic() - t0 < limit:
+    while True:
+        load = os.getloadavg()
+        if load[0] < IDLE_LOAD or time.monotonic() - t0 >= limit:
+            return time.monotonic() - t0, " ".join("%.2f" % x for x in load)
         time.sleep(5)
-    return time.monotonic() - t0
 
 
 def machine():
@@ -341,9 +345,9 @@ def main():
                   ("4-channel ZIP", B.input("mono4", 8192, 8192), "mono4")]
         heights, rss_w, n_frames, mosaic = (256, 1024, 4096, 16384), 2048, 1000, (2448, 2048)
         all_heights, all_w = (256, 8192), 4096
-    waited = settle()  # after making the inputs: the first runs start on a machine at rest
+    waited, load = settle()  # after making the inputs: the first runs start on a machine at rest
     m = machine()
-    m["start_wait"] = waited
+    m["start_wait"], m["load"] = waited, load
     print("load average at the start: %s (after %.0f s of waiting)" % (m["load"], waited), flush=True)
     e2e = measure_e2e(B, images)
     mitsuba = measure_mitsuba(B, images[0][1])
@@ -353,8 +357,7 @@ def main():
     rss = measure_rss(B, heights, rss_w, all_heights, all_w)
     frames = measure_frames(B, n_frames)
     m["end_raw"] = load_now()
-    m["end_wait"] = settle()
-    m["end"] = load_now()
+    m["end_wait"], m["end"] = settle()
     total = time.perf_counter() - t_start
     bench_report.write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total, E2E_REPS)
 
