@@ -21,10 +21,15 @@ def verdict(ok, miss):
     return "met" if ok else "missed (%s)" % miss
 
 
+def table_cells(line):
+    """The cells of a Markdown table row, "| a | b |" -> ["a", "b"] (the tables the bench's programs print)."""
+    return [c.strip() for c in line.strip().strip("|").split("|")]
+
+
 def isal_speed(deflate):
     """ISA-L level 1's MB/s in the deflate engines' table ("| ISA-L igzip | 1 | 568 | ..."), or None."""
     for line in (deflate or "").splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        cells = table_cells(line)
         if len(cells) > 2 and cells[0] == "ISA-L igzip" and cells[1] == "1":
             return float(cells[2])
     return None
@@ -168,7 +173,7 @@ def peers(mitsuba, camera, deflate):
     return L
 
 
-def rss_frames(a, rss, frames):
+def rss_frames(a, rss, frames, e2e_name):
     L = []
     for act, layout in (("--mode dop", "4-channel ZIP"), ("--all", "Mitsuba layout, PIZ")):
         rows = [row for row in rss if row[0] == act]
@@ -177,8 +182,8 @@ def rss_frames(a, rss, frames):
         for _, w, h, j, r, t in rows:
             L.append("| %d | %s | %.0f | %.3f |" % (h, j, r, t))
     mx = max(row[4] for row in rss)
-    L += ["", "Target: peak RSS <= 64 MiB: %s (largest %.0f MiB; the --all rows of height %d are in the table above)."
-          % ("met" if mx <= RSS_LIMIT else "missed", mx, 768 if a.quick else 3072),
+    L += ["", "Target: peak RSS <= 64 MiB: %s (largest %.0f MiB; --all of %s is in the end-to-end table)."
+          % ("met" if mx <= RSS_LIMIT else "missed", mx, e2e_name),
           "", "## Many frames (64x48, 4-channel ZIP, one @list)", "",
           "| -j | frames | polvis-c s | frames/s | floor decode back to back s (one process) | throughput vs decode floor "
           "| floor encode back to back s | throughput vs decode + encode floor |", "|---|---|---|---|---|---|---|---|"]
@@ -197,7 +202,7 @@ def write(a, B, m, version, e2e, mitsuba, camera, deflate, rss, frames, total, r
     L += ["", "## Targets of issue 23", "", "| target | measured | verdict |", "|---|---|---|"]
     for t, meas, v in targets(a, B, e2e, mitsuba, camera, deflate, rss):
         L.append("| %s | %s | %s |" % (t, meas, v))
-    L += e2e_table(e2e, reps) + peers(mitsuba, camera, deflate) + rss_frames(a, rss, frames)
+    L += e2e_table(e2e, reps) + peers(mitsuba, camera, deflate) + rss_frames(a, rss, frames, e2e[0][0])
     L += ["", "## Commands", "", "Exactly as run (paths relative to the top of the tree; long lists of inputs cut):", "", "```"]
     L += B.commands + ["```", "", "Whole run: %.0f s wall." % total]
     with open(a.out, "w") as f:

@@ -112,8 +112,12 @@ IDLE_LOAD = 0.5  # issue 23: the machine counts as idle below this 1-minute load
 SETTLE_S = 240   # the longest wait for it, at the start and at the end
 
 
+def load_text(load):
+    return " ".join("%.2f" % x for x in load)
+
+
 def load_now():
-    return " ".join("%.2f" % x for x in os.getloadavg())
+    return load_text(os.getloadavg())
 
 
 def settle(limit=SETTLE_S):
@@ -126,7 +130,7 @@ def settle(limit=SETTLE_S):
     while True:
         load = os.getloadavg()
         if load[0] < IDLE_LOAD or time.monotonic() - t0 >= limit:
-            return time.monotonic() - t0, " ".join("%.2f" % x for x in load)
+            return time.monotonic() - t0, load_text(load)
         time.sleep(5)
 
 
@@ -140,8 +144,7 @@ def machine():
                     break
     except OSError:
         pass
-    return {"cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release(),
-            "load": load_now()}
+    return {"cpu": cpu, "cores": os.cpu_count(), "kernel": platform.release()}
 
 
 E2E_REPS = 5  # rounds of the Mitsuba layout's floor decode, dop and --all: the targets' rows
@@ -263,7 +266,7 @@ def camera_row(out, threads):
     """Mpixel/s from thread CPU time and from wall time in polvis_bench_camera's row of that many threads
     ("| T | cpu s | Mpixel/s (CPU) | wall s | Mpixel/s (wall) | target |")."""
     for line in out.splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        cells = bench_report.table_cells(line)
         if len(cells) == 6 and cells[0] == str(threads):
             return float(cells[2]), float(cells[4])
     raise SystemExit("bench: polvis_bench_camera printed no row for %d threads" % threads)
